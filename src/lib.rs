@@ -1,0 +1,5 @@
+//! sphc: smooth particle hydrodynamics for hypervelocity impact, a Rust port of SPHC.
+pub mod eos;
+pub mod materials;
+pub mod particles;
+pub mod script;

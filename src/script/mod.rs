@@ -1,0 +1,3 @@
+//! The input-script language (docs/input-language.md).
+pub mod ast;
+pub use ast::*;
