@@ -7,6 +7,7 @@
 macro_rules! material_fields {
     ($( $name:ident, $unit:literal, $doc:literal; )*) => {
         /// Constants of one material, cgs unless noted.
+        #[allow(non_snake_case)]
         #[derive(Debug, Clone, PartialEq, Default)]
         pub struct Material {
             /// Name as used after `material` in a deck (e.g. `al6061`).

@@ -35,6 +35,13 @@ impl Phase {
     pub fn code(self) -> i32 {
         self as i32
     }
+    /// The phase with this code, if any.
+    pub fn from_code(code: i32) -> Option<Phase> {
+        use Phase::*;
+        [Fractured, Damaged, Crushed, Plastic, Solid, Melting, Liquid, Vaporizing, MolecGas, Dissociating, AtomicGas, Ionizing, FullyIonized]
+            .into_iter()
+            .find(|p| p.code() == code)
+    }
     /// Vapour or hotter: the states in which `h_vary` applies (§1.3).
     pub fn is_vapor(self) -> bool {
         self.code() >= Phase::Vaporizing.code()

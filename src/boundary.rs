@@ -1,0 +1,133 @@
+//! Boundaries by ghost particles (manual §2.7).
+//!
+//! A `reflect` wall at x_a = w is modelled by a layer, about 2h deep, of
+//! ghost particles that are exact mirror images of the real particles near
+//! the wall: position mirrored, the velocity component normal to the wall
+//! negated, every other quantity copied. `symmetry x|y|z` is a reflect wall at
+//! 0. Walls are applied axis by axis to the real particles *and* the ghosts
+//! already made, so that corners of boxes get their diagonal images.
+//!
+//! A ghost j' of particle j interacts with a real i when
+//! |x_i − x_j'| < h_i + h_j (support 2 with the pair length h̄); since
+//! |x_i − x_j'| ≥ d_i + d_j (distances to the wall), a particle needs a ghost
+//! only when d_j < h_j + h_max. Ghosts carry the index of their source so the
+//! density, pressure and sound speed computed for real particles can be copied
+//! to them.
+//!
+//! Only `reflect` is implemented here; the other types of §2.7 are rejected at
+//! validation with a clear message until they land.
+
+use crate::particles::Vec3;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Lo,
+    Hi,
+}
+
+/// A plane wall normal to `axis` at coordinate `pos`; the computational
+/// region is on the `side` opposite to... i.e. `Lo` walls bound the region
+/// from below (particles have x_axis > pos), `Hi` from above.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wall {
+    pub axis: usize,
+    pub side: Side,
+    pub pos: f64,
+}
+
+/// Ghost particles for one evaluation: appended after the real particles.
+#[derive(Debug, Clone, Default)]
+pub struct Ghosts {
+    pub x: Vec<Vec3>,
+    pub v: Vec<Vec3>,
+    pub h: Vec<f64>,
+    /// Index of the real particle each ghost mirrors.
+    pub src: Vec<u32>,
+}
+
+impl Ghosts {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    pub fn clear(&mut self) {
+        self.x.clear();
+        self.v.clear();
+        self.h.clear();
+        self.src.clear();
+    }
+}
+
+/// Make the ghosts of `walls` for real particles (x, v, h). Deterministic:
+/// ghosts appear in wall order, then particle order.
+pub fn make_ghosts(walls: &[Wall], x: &[Vec3], v: &[Vec3], h: &[f64], out: &mut Ghosts) {
+    out.clear();
+    if walls.is_empty() {
+        return;
+    }
+    let hmax = h.iter().cloned().fold(0.0, f64::max);
+    for wall in walls {
+        let a = wall.axis;
+        // mirror real particles, then the ghosts made by earlier walls
+        let n_prev = out.len();
+        for i in 0..x.len() {
+            let d = match wall.side {
+                Side::Lo => x[i][a] - wall.pos,
+                Side::Hi => wall.pos - x[i][a],
+            };
+            if d < h[i] + hmax {
+                push_mirror(out, wall, x[i], v[i], h[i], i as u32);
+            }
+        }
+        for g in 0..n_prev {
+            let (gx, gv, gh, gs) = (out.x[g], out.v[g], out.h[g], out.src[g]);
+            let d = match wall.side {
+                Side::Lo => gx[a] - wall.pos,
+                Side::Hi => wall.pos - gx[a],
+            };
+            if d >= 0.0 && d < gh + hmax {
+                push_mirror(out, wall, gx, gv, gh, gs);
+            }
+        }
+    }
+}
+
+fn push_mirror(out: &mut Ghosts, wall: &Wall, x: Vec3, v: Vec3, h: f64, src: u32) {
+    let a = wall.axis;
+    let mut gx = x;
+    gx[a] = 2.0 * wall.pos - x[a];
+    let mut gv = v;
+    gv[a] = -v[a];
+    out.x.push(gx);
+    out.v.push(gv);
+    out.h.push(h);
+    out.src.push(src);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirror_images_and_corners() {
+        let x = vec![Vec3::new(0.1, 0.1, 0.0), Vec3::new(5.0, 5.0, 0.0)];
+        let v = vec![Vec3::new(1.0, 2.0, 0.0), Vec3::zeros()];
+        let h = vec![0.2, 0.2];
+        let walls = [
+            Wall { axis: 0, side: Side::Lo, pos: 0.0 },
+            Wall { axis: 1, side: Side::Lo, pos: 0.0 },
+        ];
+        let mut g = Ghosts::default();
+        make_ghosts(&walls, &x, &v, &h, &mut g);
+        // particle 0 gets an x-image, a y-image, and the corner image; particle 1 none
+        assert_eq!(g.len(), 3);
+        assert_eq!(g.x[0], Vec3::new(-0.1, 0.1, 0.0));
+        assert_eq!(g.v[0], Vec3::new(-1.0, 2.0, 0.0));
+        assert_eq!(g.x[1], Vec3::new(0.1, -0.1, 0.0));
+        assert_eq!(g.x[2], Vec3::new(-0.1, -0.1, 0.0));
+        assert_eq!(g.v[2], Vec3::new(-1.0, -2.0, 0.0));
+        assert!(g.src.iter().all(|&s| s == 0));
+    }
+}

@@ -1,0 +1,322 @@
+//! What a run writes: the screen lines of §2.3/§4.1, restart dumps s.## with
+//! their .par, plot dumps p.##, the `history` file, and status.txt.
+//! Every file is written under a temporary name and renamed (fsutil); history
+//! rows are appended and synced one by one.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use crate::cdat::{self, MetaValue, Table};
+use crate::dump::{self, DumpOptions};
+use crate::fmt::fmt_e;
+use crate::fsutil::{self, IoError};
+use crate::particles::Particles;
+use crate::physics::StageDiag;
+use crate::sim::{RunSpec, RunState, Totals};
+use crate::timers::Timers;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScreenMode {
+    /// Nothing on stdout (tests).
+    Quiet,
+    /// A status block at each dump; every step for large runs.
+    Normal,
+    /// A status block every step.
+    EveryStep,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error(transparent)]
+    Io(#[from] IoError),
+    #[error("{path}: {msg}")]
+    Dump { path: PathBuf, msg: String },
+}
+
+/// Particle count from which every step is shown in `Normal` mode.
+const EVERY_STEP_FROM: usize = 20_000;
+
+pub struct Output {
+    pub dir: PathBuf,
+    pub screen: ScreenMode,
+    pub dump_opts: DumpOptions,
+    pub three_digit: bool,
+    /// The parameter file text written beside each restart dump.
+    pub par_text: String,
+    pub n_particles: usize,
+    started: SystemTime,
+    history_started: bool,
+}
+
+impl Output {
+    pub fn new(dir: PathBuf, screen: ScreenMode, dump_opts: DumpOptions, three_digit: bool, par_text: String, n: usize) -> Self {
+        Output { dir, screen, dump_opts, three_digit, par_text, n_particles: n, started: SystemTime::now(), history_started: false }
+    }
+
+    pub fn every_step(&self) -> bool {
+        match self.screen {
+            ScreenMode::EveryStep => true,
+            ScreenMode::Normal => self.n_particles >= EVERY_STEP_FROM,
+            ScreenMode::Quiet => false,
+        }
+    }
+
+    fn say(&self, line: &str) {
+        if self.screen != ScreenMode::Quiet {
+            println!("{line}");
+        }
+    }
+
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+
+    /// The status block of §2.3 for the step just taken.
+    pub fn screen_step(&self, spec: &RunSpec, p: &Particles, st: &RunState, t: &Totals, d: &StageDiag) {
+        if self.screen == ScreenMode::Quiet {
+            return;
+        }
+        let pn = |i: usize| p.pnum.get(i).copied().unwrap_or(0);
+        println!(
+            ">>>STEP {}, N={}, TIME={}, DT={}, visc={}/{}/{}",
+            st.step,
+            p.len(),
+            fmt_e(st.time, 3),
+            fmt_e(st.stepper.dt, 3),
+            fmt_e(d.visc_max, 3),
+            pn(d.visc_pair.0),
+            pn(d.visc_pair.1)
+        );
+        let regs: Vec<String> = t
+            .regions
+            .iter()
+            .enumerate()
+            .map(|(r, (ke, te))| format!("{}:ke={},te={}", r + 1, fmt_e(*ke, 3), fmt_e(*te, 3)))
+            .collect();
+        println!(" Regs: {}", regs.join(" "));
+        println!(
+            " KE={},TE={},V={},OM={},TM={}",
+            fmt_e(t.ke, 3),
+            fmt_e(t.te, 3),
+            fmt_e(t.v_com, 3),
+            fmt_e(t.omega, 3),
+            fmt_e(t.mass, 3)
+        );
+        println!(
+            " Echeck={}%  dt_fl={}/{}  dt_hy={}/{}",
+            fmt_e(echeck(st, t), 2),
+            fmt_e(d.dt_fl, 3),
+            pn(d.i_fl),
+            fmt_e(d.dt_hy, 3),
+            pn(d.i_hy)
+        );
+        println!(
+            " Error={}, Courant mult={}, dt_fact={}",
+            fmt_e(st.last_error, 2),
+            fmt_e(st.last_cou_mult, 2),
+            fmt_e(st.stepper.dt_fact, 2)
+        );
+        let _ = spec;
+    }
+
+    /// Columns of the history file.
+    fn history_columns(spec: &RunSpec) -> Vec<String> {
+        let mut c: Vec<String> =
+            ["time", "step", "dt", "KE", "TE", "E", "V", "OM", "TM", "Echeck", "px", "py", "pz"].iter().map(|s| s.to_string()).collect();
+        for r in 1..=spec.region_names.len() {
+            c.push(format!("ke_{r}"));
+            c.push(format!("te_{r}"));
+        }
+        c
+    }
+
+    /// Append one history entry (writing the header first).
+    pub fn history(&mut self, spec: &RunSpec, st: &RunState, t: &Totals) -> Result<(), OutputError> {
+        if spec.hist_dumps <= 0 {
+            return Ok(());
+        }
+        let path = self.path("history");
+        let cols = Self::history_columns(spec);
+        if !self.history_started {
+            let mut units: Vec<String> =
+                ["s", "-", "s", "erg", "erg", "erg", "cm/s", "rad/s", "g", "%", "g*cm/s", "g*cm/s", "g*cm/s"].iter().map(|s| s.to_string()).collect();
+            for _ in &spec.region_names {
+                units.push("erg".into());
+                units.push("erg".into());
+            }
+            let meta = self.meta(spec, st, "history");
+            fsutil::write_atomic(&path, |w| cdat::write_header(w, &meta, &cols, &units, None))?;
+            self.history_started = true;
+        }
+        let mut row = vec![
+            st.time,
+            st.step as f64,
+            st.stepper.dt,
+            t.ke,
+            t.te,
+            t.total(),
+            t.v_com,
+            t.omega,
+            t.mass,
+            echeck(st, t),
+            t.momentum.x,
+            t.momentum.y,
+            t.momentum.z,
+        ];
+        for (ke, te) in &t.regions {
+            row.push(*ke);
+            row.push(*te);
+        }
+        let line = cdat::format_row(&row, &cols, st.n_hist as usize).map_err(|e| OutputError::Dump { path: path.clone(), msg: e.to_string() })?;
+        fsutil::append_line_synced(&path, &line)?;
+        Ok(())
+    }
+
+    /// Metadata common to every file of the run (the run state for restarts).
+    pub fn meta(&self, spec: &RunSpec, st: &RunState, kind: &str) -> Vec<(String, MetaValue)> {
+        let s = &st.stepper;
+        vec![
+            ("code".into(), MetaValue::Str("sphc".into())),
+            ("code_version".into(), MetaValue::Str(env!("CARGO_PKG_VERSION").into())),
+            ("kind".into(), MetaValue::Str(kind.into())),
+            ("problem_title".into(), MetaValue::Str(spec.problem_title.clone())),
+            ("run_title".into(), MetaValue::Str(spec.run_title.clone())),
+            ("dimension".into(), MetaValue::Int(spec.physics.dim as i64)),
+            ("time".into(), MetaValue::Num(st.time)),
+            ("step".into(), MetaValue::Int(st.step as i64)),
+            ("dt".into(), MetaValue::Num(s.dt)),
+            ("dt_fact".into(), MetaValue::Num(s.dt_fact)),
+            ("no_grow".into(), MetaValue::Bool(s.no_grow)),
+            ("retries".into(), MetaValue::Int(s.retries as i64)),
+            ("max_cou_mult".into(), MetaValue::Num(s.max_cou_mult)),
+            ("n_restart".into(), MetaValue::Int(st.n_restart)),
+            ("n_plot".into(), MetaValue::Int(st.n_plot)),
+            ("n_hist".into(), MetaValue::Int(st.n_hist)),
+            ("e0".into(), MetaValue::Num(st.e0)),
+            ("last_error".into(), MetaValue::Num(st.last_error)),
+            ("last_cou_mult".into(), MetaValue::Num(st.last_cou_mult)),
+            ("units".into(), MetaValue::Str("cgs".into())),
+        ]
+        .into_iter()
+        .filter(|(k, _)| k != "units")
+        .collect()
+    }
+
+    fn write_dump(&self, name: &str, p: &Particles, opts: &DumpOptions, meta: Vec<(String, MetaValue)>) -> Result<(), OutputError> {
+        let path = self.path(name);
+        let table: Table = dump::to_table(p, opts, meta).map_err(|e| OutputError::Dump { path: path.clone(), msg: e.to_string() })?;
+        fsutil::write_atomic(&path, |w| cdat::write_table(w, &table))?;
+        Ok(())
+    }
+
+    /// s.## and s.##.par (number st.n_restart).
+    pub fn restart_dump(&self, spec: &RunSpec, p: &Particles, st: &RunState) -> Result<(), OutputError> {
+        let name = dump::dump_name("s", st.n_restart as usize, self.three_digit);
+        self.say(&format!("    ...writing restart file to {}...", self.path(&name).display()));
+        self.write_dump(&name, p, &self.dump_opts, self.meta(spec, st, "restart"))?;
+        let par = format!("{name}.par");
+        self.say(&format!("    ...writing param data to {}...done", self.path(&par).display()));
+        let text = self.par_text.clone();
+        fsutil::write_atomic(&self.path(&par), |w| w.write_all(text.as_bytes()))?;
+        Ok(())
+    }
+
+    /// p.## (number st.n_plot).
+    pub fn plot_dump(&self, spec: &RunSpec, p: &Particles, st: &RunState) -> Result<(), OutputError> {
+        let name = dump::dump_name("p", st.n_plot as usize, self.three_digit);
+        self.say(&format!("    ...writing plot file to {}...done", self.path(&name).display()));
+        let opts = DumpOptions { plot: true, ..self.dump_opts.clone() };
+        self.write_dump(&name, p, &opts, self.meta(spec, st, "plot"))
+    }
+
+    /// status.txt (or status_final.txt): a short summary of the run.
+    pub fn status(&self, spec: &RunSpec, st: &RunState, t: &Totals, final_: bool) -> Result<(), OutputError> {
+        let name = if final_ { "status_final.txt" } else { "status.txt" };
+        let text = format!(
+            "problem_title = \"{}\"\nrun_title = \"{}\"\nstep = {}\ntime = {:e}\ndt = {:e}\nretries = {}\nmax_cou_mult = {:e}\nerr_tol = {:e}\nKE = {:e}\nTE = {:e}\nTM = {:e}\nEcheck_percent = {:e}\nrestart_dumps_written = {}\n",
+            spec.problem_title,
+            spec.run_title,
+            st.step,
+            st.time,
+            st.stepper.dt,
+            st.stepper.retries,
+            st.stepper.max_cou_mult,
+            spec.stepper.err_tol,
+            t.ke,
+            t.te,
+            t.mass,
+            echeck(st, t),
+            st.n_restart
+        );
+        fsutil::write_atomic(&self.path(name), |w| w.write_all(text.as_bytes()))?;
+        Ok(())
+    }
+
+    /// The Finished block and CPU SUMMARY of §2.3, then status_final.txt and history_final.
+    pub fn finish(&self, spec: &RunSpec, st: &RunState, t: &Totals, timers: &Timers) -> Result<(), OutputError> {
+        let clock = |tm: SystemTime| clock_string(tm);
+        self.say("~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~");
+        self.say(&format!(">>Finished {} : {}    On step = {}, code version {}", spec.problem_title, spec.run_title, st.step, env!("CARGO_PKG_VERSION")));
+        self.say(&format!(
+            "  Retries = {}, max-cou-mult = {:.2}, tol = {}, echk = {:.2}%",
+            st.stepper.retries,
+            st.stepper.max_cou_mult,
+            fmt_e(spec.stepper.err_tol, 1),
+            echeck(st, t)
+        ));
+        self.say(&format!("  Started:  Problem time = {},  Clock time =  {}", fmt_e(0.0, 4), clock(self.started)));
+        self.say(&format!("  Finished: Problem time = {},  Clock time =  {}", fmt_e(st.time, 4), clock(SystemTime::now())));
+        self.say("");
+        self.say("        CPU SUMMARY");
+        let total = timers.total().as_secs_f64();
+        let psteps = st.step as f64 * self.n_particles as f64;
+        let rate = if total > 0.0 { psteps / total } else { 0.0 };
+        self.say(&format!("    total time = {total:7.2} s     1/grind = {rate:.0} parts/s"));
+        self.say("    -------------------------------------------------------");
+        for (ph, secs) in timers.summary() {
+            let pct = if total > 0.0 { 100.0 * secs / total } else { 0.0 };
+            let tail = if ph == crate::timers::Phase::Other { " --> 100%" } else { "" };
+            self.say(&format!("    {:<10} = {secs:6.2} s {pct:5.1}%{tail}", ph.label()));
+        }
+        self.say("    -------------------------------------------------------");
+        self.say("->run terminated by finish - normal termination");
+        self.say("Writing status_final.txt and history_final ...");
+        self.status(spec, st, t, true)?;
+        let hist = self.path("history");
+        if hist.exists() {
+            let text = std::fs::read(&hist).map_err(|source| IoError::Open { path: hist.clone(), source })?;
+            fsutil::write_atomic(&self.path("history_final"), |w| w.write_all(&text))?;
+        }
+        Ok(())
+    }
+}
+
+/// Echeck: (E − E0)/|E0| in percent.
+pub fn echeck(st: &RunState, t: &Totals) -> f64 {
+    if st.e0 != 0.0 {
+        100.0 * (t.total() - st.e0) / st.e0.abs()
+    } else {
+        0.0
+    }
+}
+
+/// "hh:mm:ss dd Mon yyyy" (UTC).
+pub fn clock_string(t: SystemTime) -> String {
+    let secs = t.duration_since(SystemTime::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let (days, rem) = (secs / 86400, secs % 86400);
+    let (h, m, s) = (rem / 3600, (rem % 3600) / 60, rem % 60);
+    // civil-from-days (Howard Hinnant)
+    let z = days as i64 + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let mo = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + if mo <= 2 { 1 } else { 0 };
+    const MON: [&str; 12] = ["Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"];
+    format!("{h:02}:{m:02}:{s:02} {d:02} {} {y}", MON[(mo - 1) as usize])
+}
+

@@ -1,0 +1,343 @@
+//! The right-hand side of the SPH equations (manual §1.3): from an evolved
+//! state to its time derivatives, in phases —
+//! ghosts + tree + neighbour lists → density → EOS → (Balsara) → forces.
+//!
+//! Each phase gathers per particle over a neighbour list sorted by index, in
+//! parallel with rayon; nothing is scattered, so results do not depend on the
+//! number of threads. Physics a deck does not turn on is not computed:
+//! continuity, the Balsara pass and `h_vary` each cost nothing when off.
+
+pub mod pair;
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+
+use crate::boundary::{make_ghosts, Ghosts, Wall};
+use crate::eos::Eos;
+use crate::kernel::{CubicSpline, Kernel};
+use crate::particles::{Evolved, Rates, Vec3};
+use crate::timers::{Phase as T, Timers};
+use crate::tree::{neighbour_lists, NeighbourList, Tree};
+use pair::{hydro_pair, PairGeom, PairParams, Side};
+
+/// The physics switches of one run, fixed after validation.
+#[derive(Debug, Clone)]
+pub struct PhysicsConfig {
+    pub dim: usize,
+    pub kernel: CubicSpline,
+    pub continuity: bool,
+    pub alt_pressure: bool,
+    pub av_alpha: f64,
+    pub av_beta: f64,
+    pub balsara: bool,
+    pub h_vary: bool,
+    pub walls: Vec<Wall>,
+    /// The equation of state of each region.
+    pub region_eos: Vec<Arc<dyn Eos>>,
+}
+
+/// Fields derived from an evolved state by one evaluation.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Derived {
+    pub rho: Vec<f64>,
+    pub p: Vec<f64>,
+    pub t: Vec<f64>,
+    pub cs: Vec<f64>,
+    pub phase: Vec<i32>,
+    pub hist: Vec<f64>,
+    /// Largest dimensionless viscosity Π ρ̄/c̄² over the particle's pairs.
+    pub visc: Vec<f64>,
+    /// ρ ∇·v (= −Σ m_j v_ij·∇W), g/cc/s.
+    pub rhodelv: Vec<f64>,
+    pub a: Vec<Vec3>,
+}
+
+/// Step-limit and viscosity diagnostics of one evaluation (§2.3 screen lines).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StageDiag {
+    /// Hydro (Courant) step min h/(c + μ_max) and the particle index setting it.
+    pub dt_hy: f64,
+    pub i_hy: usize,
+    /// Flow step min sqrt(h/|a|) and its particle.
+    pub dt_fl: f64,
+    pub i_fl: usize,
+    /// Largest viscosity and the pair (i, j) where it occurs (indices; j may be a ghost's source).
+    pub visc_max: f64,
+    pub visc_pair: (usize, usize),
+}
+
+/// Rates with the derived fields and diagnostics of the state they were evaluated at.
+#[derive(Debug, Clone, Default)]
+pub struct Evaluation {
+    pub rates: Rates,
+    pub derived: Derived,
+    pub diag: StageDiag,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PhysicsError {
+    #[error("particle {pnum} has non-finite or non-positive {what} = {value:e} at t = {t:e} s")]
+    BadValue { pnum: u64, what: &'static str, value: f64, t: f64 },
+}
+
+/// Per-particle constants the physics reads.
+#[derive(Debug, Clone, Copy)]
+pub struct Consts<'a> {
+    pub m: &'a [f64],
+    pub region: &'a [u32],
+    pub pnum: &'a [u64],
+    /// Committed EOS history (porosity).
+    pub hist: &'a [f64],
+}
+
+/// Scratch kept between evaluations (ghosts, combined arrays).
+#[derive(Debug, Default)]
+pub struct Scratch {
+    ghosts: Ghosts,
+    pos: Vec<Vec3>,
+    h: Vec<f64>,
+    nl: NeighbourList,
+}
+
+/// Output of the force loop for one particle.
+#[derive(Clone, Copy, Default)]
+struct Acc {
+    dv: Vec3,
+    de: f64,
+    drho: f64,
+    mu_max: f64,
+    visc: f64,
+    visc_j: u32,
+}
+
+/// Ghosts, tree and neighbour lists for state `s`, left in `scratch`.
+fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &mut Timers) {
+    timers.start(T::BuildTree);
+    make_ghosts(&cfg.walls, &s.x, &s.v, &s.h, &mut scratch.ghosts);
+    let g = &scratch.ghosts;
+    scratch.pos.clear();
+    scratch.pos.extend_from_slice(&s.x);
+    scratch.pos.extend_from_slice(&g.x);
+    scratch.h.clear();
+    scratch.h.extend_from_slice(&s.h);
+    scratch.h.extend_from_slice(&g.h);
+    let tree = Tree::build(&scratch.pos, &scratch.h, cfg.dim);
+    scratch.nl = neighbour_lists(&tree, &scratch.pos, &scratch.h, s.len(), cfg.kernel.support());
+}
+
+/// Density by the sum of masses (eq. 2) over the lists in `scratch`.
+fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -> Vec<f64> {
+    let k = &cfg.kernel;
+    let (pos, hall, g, nl) = (&scratch.pos, &scratch.h, &scratch.ghosts, &scratch.nl);
+    let n = s.len();
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let mut sum = m[i] * k.w(0.0, s.h[i]);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let mj = if j < n { m[j] } else { m[g.src[j - n] as usize] };
+                sum += mj * k.w((pos[i] - pos[j]).norm(), 0.5 * (s.h[i] + hall[j]));
+            }
+            sum
+        })
+        .collect()
+}
+
+/// The densities the run would see for state `s` (sum of masses, or the
+/// evolved density with continuity), checked positive and finite.
+pub fn density(
+    cfg: &PhysicsConfig,
+    c: Consts,
+    t: f64,
+    s: &Evolved,
+    scratch: &mut Scratch,
+    timers: &mut Timers,
+) -> Result<Vec<f64>, PhysicsError> {
+    let rho = if cfg.continuity {
+        s.rho.clone()
+    } else {
+        neighbours(cfg, s, scratch, timers);
+        timers.start(T::Density);
+        sum_density(cfg, c.m, s, scratch)
+    };
+    for (i, &r) in rho.iter().enumerate() {
+        if !(r > 0.0 && r.is_finite()) {
+            return Err(PhysicsError::BadValue { pnum: c.pnum[i], what: "density", value: r, t });
+        }
+    }
+    Ok(rho)
+}
+
+/// Evaluate the rates of state `s` at time `t`.
+pub fn evaluate(
+    cfg: &PhysicsConfig,
+    c: Consts,
+    t: f64,
+    s: &Evolved,
+    scratch: &mut Scratch,
+    timers: &mut Timers,
+) -> Result<Evaluation, PhysicsError> {
+    let n = s.len();
+    let k = &cfg.kernel;
+    if cfg.continuity {
+        neighbours(cfg, s, scratch, timers);
+    }
+    let rho = density(cfg, c, t, s, scratch, timers)?;
+    let (pos, hall, g, nl) = (&scratch.pos, &scratch.h, &scratch.ghosts, &scratch.nl);
+    // source of every particle in the combined arrays
+    let src = |j: usize| if j < n { j } else { g.src[j - n] as usize };
+    let vel = |j: usize| if j < n { s.v[j] } else { g.v[j - n] };
+
+    // --- equation of state ---
+    timers.start(T::Eos);
+    let thermo: Vec<_> = (0..n)
+        .into_par_iter()
+        .map(|i| cfg.region_eos[c.region[i] as usize].from_rho_e(rho[i], s.e[i], c.hist[i]))
+        .collect();
+    let mut d = Derived {
+        rho,
+        p: thermo.iter().map(|th| th.p).collect(),
+        t: thermo.iter().map(|th| th.t).collect(),
+        cs: thermo.iter().map(|th| th.cs).collect(),
+        phase: thermo.iter().map(|th| th.phase.code()).collect(),
+        hist: thermo.iter().map(|th| th.hist).collect(),
+        ..Default::default()
+    };
+    for i in 0..n {
+        if !(d.p[i].is_finite() && d.cs[i] > 0.0 && d.cs[i].is_finite()) {
+            let (what, value) = if d.p[i].is_finite() { ("sound speed", d.cs[i]) } else { ("pressure", d.p[i]) };
+            return Err(PhysicsError::BadValue { pnum: c.pnum[i], what, value, t });
+        }
+    }
+
+    // --- Balsara switch (only when asked) ---
+    timers.start(T::Hydro);
+    let balsara: Vec<f64> = if cfg.balsara {
+        balsara_factors(k, nl, pos, hall, s, c.m, &d, &src, &vel)
+    } else {
+        Vec::new()
+    };
+    let bal = |j: usize| if cfg.balsara { balsara[src(j)] } else { 1.0 };
+
+    // --- forces ---
+    let pp = PairParams { av_alpha: cfg.av_alpha, av_beta: cfg.av_beta, alt_pressure: cfg.alt_pressure };
+    let side = |j: usize| {
+        let q = src(j);
+        Side { m: c.m[q], rho: d.rho[q], p: d.p[q], cs: d.cs[q], v: vel(j), balsara: bal(j) }
+    };
+    let acc: Vec<Acc> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let a = side(i);
+            let mut out = Acc::default();
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let dx = pos[i] - pos[j];
+                let r = dx.norm();
+                if r == 0.0 {
+                    continue;
+                }
+                let h = 0.5 * (s.h[i] + hall[j]);
+                let (w, dw) = k.w_dw(r, h);
+                let geom = PairGeom { dx, r, h, w, grad: dx * (dw / r) };
+                let tm = hydro_pair(&a, &side(j), &geom, &pp);
+                out.dv += tm.dv;
+                out.de += tm.de;
+                out.drho += tm.drho;
+                if tm.mu > out.mu_max {
+                    out.mu_max = tm.mu;
+                }
+                if tm.visc > out.visc {
+                    out.visc = tm.visc;
+                    out.visc_j = src(j) as u32;
+                }
+            }
+            out
+        })
+        .collect();
+
+    // --- assemble rates and step limits ---
+    timers.start(T::Compute);
+    let dim = cfg.dim as f64;
+    let mut rates = Rates::zeros(n, cfg.continuity);
+    let mut diag = StageDiag { dt_hy: f64::INFINITY, dt_fl: f64::INFINITY, ..Default::default() };
+    d.visc = Vec::with_capacity(n);
+    d.rhodelv = Vec::with_capacity(n);
+    d.a = Vec::with_capacity(n);
+    for i in 0..n {
+        let o = &acc[i];
+        rates.dx[i] = s.v[i];
+        rates.dv[i] = o.dv;
+        rates.de[i] = o.de;
+        if cfg.continuity {
+            rates.drho[i] = o.drho;
+        }
+        if cfg.h_vary && crate::eos::Phase::from_code(d.phase[i]).is_some_and(|p| p.is_vapor()) {
+            // h ∝ ρ^(-1/d): dh/dt = −(h/d) ∇·v = (h/(d ρ)) Σ m_j v_ij·∇W
+            rates.dh[i] = s.h[i] * o.drho / (dim * d.rho[i]);
+        }
+        d.visc.push(o.visc);
+        d.rhodelv.push(-o.drho);
+        d.a.push(o.dv);
+        let dt_hy = s.h[i] / (d.cs[i] + o.mu_max);
+        if dt_hy < diag.dt_hy {
+            diag.dt_hy = dt_hy;
+            diag.i_hy = i;
+        }
+        let an = o.dv.norm();
+        if an > 0.0 {
+            let dt_fl = (s.h[i] / an).sqrt();
+            if dt_fl < diag.dt_fl {
+                diag.dt_fl = dt_fl;
+                diag.i_fl = i;
+            }
+        }
+        if o.visc > diag.visc_max {
+            diag.visc_max = o.visc;
+            diag.visc_pair = (i, o.visc_j as usize);
+        }
+    }
+    timers.stop();
+    Ok(Evaluation { rates, derived: d, diag })
+}
+
+/// Balsara's switch f_i = |∇·v| / (|∇·v| + |∇×v| + 1e-4 c/h) from SPH
+/// estimates of the divergence and curl.
+#[allow(clippy::too_many_arguments)]
+fn balsara_factors<K: Kernel>(
+    k: &K,
+    nl: &NeighbourList,
+    pos: &[Vec3],
+    hall: &[f64],
+    s: &Evolved,
+    m: &[f64],
+    d: &Derived,
+    src: &(dyn Fn(usize) -> usize + Sync),
+    vel: &(dyn Fn(usize) -> Vec3 + Sync),
+) -> Vec<f64> {
+    (0..s.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut div = 0.0;
+            let mut curl = Vec3::zeros();
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let dx = pos[i] - pos[j];
+                let r = dx.norm();
+                if r == 0.0 {
+                    continue;
+                }
+                let grad = dx * (k.dw(r, 0.5 * (s.h[i] + hall[j])) / r);
+                let vji = vel(j) - s.v[i];
+                let mj = m[src(j)];
+                div += mj * vji.dot(&grad);
+                curl += mj * vji.cross(&grad);
+            }
+            let div = (div / d.rho[i]).abs();
+            let curl = curl.norm() / d.rho[i];
+            div / (div + curl + 1e-4 * d.cs[i] / s.h[i])
+        })
+        .collect()
+}

@@ -1,0 +1,388 @@
+//! The run loop: the one place where infrastructure and physics meet.
+//!
+//! ```text
+//! initialise: density → EOS(ρ, T) → energy → s.00, s.00.par, history
+//! loop:       RKF 2(3) step (each stage: ghosts, tree, density, EOS, forces)
+//!             → commit derived fields → history → dumps → screen
+//! finish:     Finished block, CPU summary, status_final.txt, history_final
+//! ```
+//! Every phase runs under its timer (§2.3 CPU SUMMARY).
+
+use std::path::PathBuf;
+
+use rayon::prelude::*;
+
+use crate::output::{Output, OutputError, ScreenMode};
+use crate::particles::{Evolved, Particles, Vec3};
+use crate::physics::{evaluate, Consts, Evaluation, PhysicsConfig, PhysicsError, Scratch};
+use crate::stepper::{self, StepError, StepperConfig, StepperState, System};
+use crate::timers::{Phase as T, Timers};
+
+/// Everything the run loop needs, fixed before the run starts.
+#[derive(Debug, Clone)]
+pub struct RunSpec {
+    pub problem_title: String,
+    pub run_title: String,
+    pub physics: PhysicsConfig,
+    pub stepper: StepperConfig,
+    pub max_time: f64,
+    pub max_steps: u64,
+    /// Number of restart dumps s.## over max_time (≤ 0: none).
+    pub restart_dumps: i64,
+    /// Number of plot dumps p.## over max_time (≤ 0: none).
+    pub plot_dumps: i64,
+    /// Number of history entries over max_time (≤ 0: no history file).
+    pub hist_dumps: i64,
+    pub region_names: Vec<String>,
+    pub out_dir: PathBuf,
+    pub screen: ScreenMode,
+    /// Kernel-smoothing passes of the initial energy (§4.1 smooth_vars).
+    pub smooth_vars: u32,
+}
+
+/// The state of the run beyond the particles: all of it goes into restart dumps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunState {
+    pub time: f64,
+    pub step: u64,
+    pub stepper: StepperState,
+    /// Dumps written so far (s.00 is number 0).
+    pub n_restart: i64,
+    pub n_plot: i64,
+    pub n_hist: i64,
+    /// Total energy at t = 0, the reference of Echeck.
+    pub e0: f64,
+    /// Error of the last step.
+    pub last_error: f64,
+    pub last_cou_mult: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Physics(#[from] PhysicsError),
+    #[error("{0}")]
+    Step(String),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("particle {pnum} of region '{region}': {source}")]
+    SetupEos { pnum: u64, region: String, source: crate::eos::EosError },
+}
+
+/// Totals printed on the energy lines and written to the history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Totals {
+    pub ke: f64,
+    pub te: f64,
+    pub mass: f64,
+    /// Centre-of-mass velocity magnitude.
+    pub v_com: f64,
+    /// Total momentum.
+    pub momentum: Vec3,
+    /// Angular velocity |L| / I about the centre of mass.
+    pub omega: f64,
+    /// Per region (ke, te).
+    pub regions: Vec<(f64, f64)>,
+}
+
+impl Totals {
+    pub fn of(p: &Particles, n_regions: usize) -> Totals {
+        let n = p.len();
+        let mut t = Totals {
+            ke: 0.0,
+            te: 0.0,
+            mass: 0.0,
+            v_com: 0.0,
+            momentum: Vec3::zeros(),
+            omega: 0.0,
+            regions: vec![(0.0, 0.0); n_regions],
+        };
+        let mut xm = Vec3::zeros();
+        for i in 0..n {
+            let (m, v) = (p.m[i], p.s.v[i]);
+            let ke = 0.5 * m * v.norm_squared();
+            let te = m * p.s.e[i];
+            t.ke += ke;
+            t.te += te;
+            t.mass += m;
+            t.momentum += m * v;
+            xm += m * p.s.x[i];
+            let r = &mut t.regions[p.region[i] as usize];
+            r.0 += ke;
+            r.1 += te;
+        }
+        if t.mass > 0.0 {
+            let xc = xm / t.mass;
+            let vc = t.momentum / t.mass;
+            t.v_com = vc.norm();
+            let (mut l, mut inertia) = (Vec3::zeros(), 0.0);
+            for i in 0..n {
+                let r = p.s.x[i] - xc;
+                l += p.m[i] * r.cross(&(p.s.v[i] - vc));
+                inertia += p.m[i] * r.norm_squared();
+            }
+            t.omega = if inertia > 0.0 { l.norm() / inertia } else { 0.0 };
+        }
+        t
+    }
+    pub fn total(&self) -> f64 {
+        self.ke + self.te
+    }
+}
+
+/// The physics as a [`System`] for the stepper.
+struct Rhs<'a> {
+    cfg: &'a PhysicsConfig,
+    m: &'a [f64],
+    region: &'a [u32],
+    pnum: &'a [u64],
+    hist: &'a [f64],
+    /// Sound speeds of the committed state: scales of the error norm.
+    cs: &'a [f64],
+    scratch: &'a mut Scratch,
+    timers: &'a mut Timers,
+}
+
+impl System for Rhs<'_> {
+    type State = Evolved;
+    type Rates = Evaluation;
+    type Error = PhysicsError;
+
+    fn rates(&mut self, t: f64, y: &Evolved) -> Result<Evaluation, PhysicsError> {
+        let c = Consts { m: self.m, region: self.region, pnum: self.pnum, hist: self.hist };
+        let r = evaluate(self.cfg, c, t, y, self.scratch, self.timers);
+        self.timers.start(T::Step);
+        r
+    }
+
+    fn combine(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)], out: &mut Evolved) {
+        let n = y.len();
+        let vec_comb = |base: &[Vec3], sel: fn(&Evaluation) -> &[Vec3], out: &mut Vec<Vec3>| {
+            out.resize(n, Vec3::zeros());
+            out.par_iter_mut().enumerate().for_each(|(i, o)| {
+                let mut acc = base[i];
+                for (c, r) in terms {
+                    acc += (dt * c) * sel(r)[i];
+                }
+                *o = acc;
+            });
+        };
+        let sca_comb = |base: &[f64], sel: fn(&Evaluation) -> &[f64], out: &mut Vec<f64>| {
+            out.resize(base.len(), 0.0);
+            out.par_iter_mut().enumerate().for_each(|(i, o)| {
+                let mut acc = base[i];
+                for (c, r) in terms {
+                    acc += (dt * c) * sel(r)[i];
+                }
+                *o = acc;
+            });
+        };
+        vec_comb(&y.x, |r| &r.rates.dx, &mut out.x);
+        vec_comb(&y.v, |r| &r.rates.dv, &mut out.v);
+        sca_comb(&y.e, |r| &r.rates.de, &mut out.e);
+        sca_comb(&y.h, |r| &r.rates.dh, &mut out.h);
+        sca_comb(&y.rho, |r| &r.rates.drho, &mut out.rho);
+    }
+
+    fn error_norm(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)]) -> f64 {
+        let with_rho = !y.rho.is_empty();
+        (0..y.len())
+            .into_par_iter()
+            .map(|i| {
+                let (mut dx, mut dv) = (Vec3::zeros(), Vec3::zeros());
+                let (mut de, mut dh, mut dr) = (0.0, 0.0, 0.0);
+                for (c, r) in terms {
+                    let k = &r.rates;
+                    dx += *c * k.dx[i];
+                    dv += *c * k.dv[i];
+                    de += c * k.de[i];
+                    dh += c * k.dh[i];
+                    if with_rho {
+                        dr += c * k.drho[i];
+                    }
+                }
+                let h = y.h[i];
+                let c = self.cs[i];
+                let mut err = (dt * dx.norm() / h)
+                    .max(dt * dv.norm() / (y.v[i].norm() + c))
+                    .max((dt * de).abs() / (y.e[i].abs() + c * c))
+                    .max((dt * dh).abs() / h);
+                if with_rho {
+                    err = err.max((dt * dr).abs() / y.rho[i]);
+                }
+                err
+            })
+            .reduce(|| 0.0, f64::max)
+    }
+
+    fn physics_dt(&self, r: &Evaluation) -> f64 {
+        r.diag.dt_hy.min(r.diag.dt_fl)
+    }
+}
+
+/// Copy an evaluation's derived fields into the particle store (the state it was evaluated at is now current).
+fn commit(p: &mut Particles, ev: &Evaluation) {
+    let d = &ev.derived;
+    p.rho.clone_from(&d.rho);
+    p.p.clone_from(&d.p);
+    p.t.clone_from(&d.t);
+    p.cs.clone_from(&d.cs);
+    p.phase.clone_from(&d.phase);
+    p.eos_hist.clone_from(&d.hist);
+    p.art_visc.clone_from(&d.visc);
+    p.rhodelv.clone_from(&d.rhodelv);
+    p.a.clone_from(&d.a);
+}
+
+/// Set the initial energies from the setup's temperatures (EOS setup form),
+/// at the density the run will see (the sum of masses unless continuity).
+pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Result<(), RunError> {
+    timers.start(T::Setup);
+    let cfg = &spec.physics;
+    if cfg.continuity {
+        p.s.rho.clone_from(&p.rho);
+    } else {
+        p.s.rho.clear();
+    }
+    let mut scratch = Scratch::default();
+    let rho = {
+        let c = Consts { m: &p.m, region: &p.region, pnum: &p.pnum, hist: &p.eos_hist };
+        crate::physics::density(cfg, c, 0.0, &p.s, &mut scratch, timers)?
+    };
+    timers.start(T::Eos);
+    for i in 0..p.len() {
+        let rho = rho[i];
+        let eos = &cfg.region_eos[p.region[i] as usize];
+        let th = eos
+            .from_rho_t(rho, p.t[i], p.eos_hist[i])
+            .map_err(|source| RunError::SetupEos { pnum: p.pnum[i], region: spec.region_names[p.region[i] as usize].clone(), source })?;
+        p.s.e[i] = th.e;
+        p.rho[i] = rho;
+    }
+    for _ in 0..spec.smooth_vars {
+        smooth_energy(spec, p, &mut scratch, timers)?;
+    }
+    // the derived fields of the initial state, as the run will compute them
+    let c = Consts { m: &p.m, region: &p.region, pnum: &p.pnum, hist: &p.eos_hist };
+    let ev = evaluate(cfg, c, 0.0, &p.s, &mut scratch, timers)?;
+    commit(p, &ev);
+    timers.stop();
+    Ok(())
+}
+
+/// One kernel-weighted smoothing pass of the specific energy over each
+/// particle's neighbours of the same region (smooth_vars, §4.1).
+fn smooth_energy(spec: &RunSpec, p: &mut Particles, _scratch: &mut Scratch, _timers: &mut Timers) -> Result<(), RunError> {
+    use crate::kernel::Kernel;
+    use crate::tree::{neighbour_lists, Tree};
+    let cfg = &spec.physics;
+    let k = &cfg.kernel;
+    let tree = Tree::build(&p.s.x, &p.s.h, cfg.dim);
+    let nl = neighbour_lists(&tree, &p.s.x, &p.s.h, p.len(), k.support());
+    let new: Vec<f64> = (0..p.len())
+        .into_par_iter()
+        .map(|i| {
+            let mut num = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]) * p.s.e[i];
+            let mut den = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if p.region[j] != p.region[i] {
+                    continue;
+                }
+                let w = k.w((p.s.x[i] - p.s.x[j]).norm(), 0.5 * (p.s.h[i] + p.s.h[j])) * p.m[j] / p.rho[j];
+                num += w * p.s.e[j];
+                den += w;
+            }
+            num / den
+        })
+        .collect();
+    p.s.e = new;
+    Ok(())
+}
+
+/// Output times k·max_time/n for k = 1..n.
+fn next_time(max_time: f64, n: i64, done: i64) -> f64 {
+    if n <= 0 {
+        f64::INFINITY
+    } else {
+        max_time * (done + 1) as f64 / n as f64
+    }
+}
+
+/// Run from an initialised state to max_time or max_steps. `out` writes the
+/// files and screen lines; the initial dump is written by the caller.
+pub fn run(
+    spec: &RunSpec,
+    p: &mut Particles,
+    st: &mut RunState,
+    out: &mut Output,
+    timers: &mut Timers,
+) -> Result<(), RunError> {
+    let cfg = &spec.physics;
+    let n_regions = spec.region_names.len();
+    let mut y = p.s.clone();
+    let mut y_tmp = Evolved::default();
+    let (m, region, pnum) = (p.m.clone(), p.region.clone(), p.pnum.clone());
+    let mut hist = p.eos_hist.clone();
+    let mut cs = p.cs.clone();
+    let mut scratch = Scratch::default();
+    let mut k1 = {
+        let mut rhs = Rhs { cfg, m: &m, region: &region, pnum: &pnum, hist: &hist, cs: &cs, scratch: &mut scratch, timers };
+        rhs.rates(st.time, &y)?
+    };
+    let mut last_diag = k1.diag;
+    while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
+        let t_next_dump = next_time(spec.max_time, spec.restart_dumps, st.n_restart)
+            .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
+            .min(spec.max_time);
+        let report = {
+            let mut rhs = Rhs { cfg, m: &m, region: &region, pnum: &pnum, hist: &hist, cs: &cs, scratch: &mut scratch, timers };
+            rhs.timers.start(T::Step);
+            stepper::step(&mut rhs, &spec.stepper, &mut st.stepper, st.time, &mut y, &mut k1, &mut y_tmp, t_next_dump - st.time)
+        };
+        let report = report.map_err(|e| match e {
+            StepError::System(e) => RunError::Physics(e),
+            e @ StepError::TooSmall { .. } => RunError::Step(e.to_string()),
+        })?;
+        timers.start(T::Step);
+        st.time += report.dt;
+        if (st.time - t_next_dump).abs() <= 1e-12 * spec.max_time {
+            st.time = t_next_dump;
+        }
+        st.step += 1;
+        st.last_error = report.error;
+        st.last_cou_mult = report.cou_mult;
+        p.s.clone_from(&y);
+        commit(p, &k1);
+        hist.clone_from(&p.eos_hist);
+        cs.clone_from(&p.cs);
+        last_diag = k1.diag;
+
+        timers.start(T::Io);
+        let totals = Totals::of(p, n_regions);
+        let hist_due = st.time >= next_time(spec.max_time, spec.hist_dumps, st.n_hist) * (1.0 - 1e-12);
+        let restart_due = st.time >= next_time(spec.max_time, spec.restart_dumps, st.n_restart) * (1.0 - 1e-12);
+        let plot_due = st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12);
+        let finished = st.time >= spec.max_time * (1.0 - 1e-12) || st.step >= spec.max_steps;
+        if restart_due || plot_due || finished || out.every_step() {
+            out.screen_step(spec, p, st, &totals, &last_diag);
+        }
+        if hist_due {
+            st.n_hist += 1;
+            out.history(spec, st, &totals)?;
+        }
+        if restart_due {
+            st.n_restart += 1;
+            out.restart_dump(spec, p, st)?;
+        }
+        if plot_due {
+            st.n_plot += 1;
+            out.plot_dump(spec, p, st)?;
+        }
+        if restart_due || finished {
+            out.status(spec, st, &totals, false)?;
+        }
+        timers.stop();
+    }
+    Ok(())
+}

@@ -1,0 +1,335 @@
+//! Runge–Kutta–Fehlberg 2(3) with the accept/retry rule of manual §2.4.
+//!
+//! Fehlberg, NASA TR-R-315 (1969), the 2(3) pair with the first-same-as-last
+//! property: three new evaluations per accepted step.
+//!
+//! ```text
+//!  c     a
+//!  0
+//!  1/4   1/4
+//!  27/40 -189/800  729/800
+//!  1     214/891   1/33    650/891
+//!  b  (2nd order, propagated) 214/891  1/33  650/891  0
+//!  b* (3rd order, estimate)   533/2106 0     800/1053 -1/78
+//! ```
+//! The 4th stage is evaluated at the new 2nd-order solution, so it is the next
+//! step's first stage. The error estimate is dt·Σ (b*_k − b_k) k_k, measured by
+//! the system in its own relative norm ([`System::error_norm`]).
+//!
+//! The step rule (§2.4), with r = error / err_tol:
+//! * r < 0.5: accept, grow by the Runge–Kutta factor, at most 50%;
+//! * 0.5 ≤ r < 0.7: accept, keep dt;
+//! * 0.7 ≤ r ≤ 1.5: accept, shrink;
+//! * r > 1.5: reject and redo the step smaller (a retry).
+//!
+//! No growth follows a shrink or a retry. The step is capped at
+//! `max_cou_mult` physics steps; the first step is 0.1 physics step. With
+//! `error_control = false` every step is `courant` × the physics step, never
+//! retried, and the error is still reported.
+//!
+//! The stepper is generic over the evolved state: it never sees pressure.
+
+/// Fehlberg 2(3) coefficients.
+pub mod tableau {
+    pub const A21: f64 = 1.0 / 4.0;
+    pub const A31: f64 = -189.0 / 800.0;
+    pub const A32: f64 = 729.0 / 800.0;
+    pub const B1: f64 = 214.0 / 891.0;
+    pub const B2: f64 = 1.0 / 33.0;
+    pub const B3: f64 = 650.0 / 891.0;
+    pub const C2: f64 = 1.0 / 4.0;
+    pub const C3: f64 = 27.0 / 40.0;
+    /// b* − b: the error weights of k1..k4.
+    pub const E1: f64 = 533.0 / 2106.0 - B1;
+    pub const E2: f64 = 0.0 - B2;
+    pub const E3: f64 = 800.0 / 1053.0 - B3;
+    pub const E4: f64 = -1.0 / 78.0;
+}
+
+/// What the stepper integrates. `rates` is the physics; the rest is algebra.
+pub trait System {
+    type State;
+    type Rates;
+    type Error;
+    /// Evaluate the time derivatives at (t, y).
+    fn rates(&mut self, t: f64, y: &Self::State) -> Result<Self::Rates, Self::Error>;
+    /// y + dt Σ c_k r_k, written into `out`.
+    fn combine(&self, y: &Self::State, dt: f64, terms: &[(f64, &Self::Rates)], out: &mut Self::State);
+    /// Relative size of the error dt Σ e_k r_k for a step from y (dimensionless;
+    /// compared with err_tol).
+    fn error_norm(&self, y: &Self::State, dt: f64, terms: &[(f64, &Self::Rates)]) -> f64;
+    /// The physics (Courant-type) step limit carried by a rate evaluation.
+    fn physics_dt(&self, r: &Self::Rates) -> f64;
+}
+
+/// Stepper settings (§2.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepperConfig {
+    pub err_tol: f64,
+    pub error_control: bool,
+    /// Cap on dt in physics steps.
+    pub max_cou_mult: f64,
+    /// dt in physics steps when error control is off.
+    pub courant: f64,
+    /// First step in physics steps.
+    pub first_step: f64,
+}
+
+/// Stepper state: everything needed to continue a run exactly (saved in restart dumps).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepperState {
+    /// Step to try next (0 = not yet chosen: the first step uses `first_step`).
+    pub dt: f64,
+    /// Ratio of the last accepted step to the one before.
+    pub dt_fact: f64,
+    /// The last step shrank or was retried: no growth on the next.
+    pub no_grow: bool,
+    /// Retries so far in the run.
+    pub retries: u64,
+    /// Largest dt / physics step of the run.
+    pub max_cou_mult: f64,
+}
+
+impl Default for StepperState {
+    fn default() -> Self {
+        StepperState { dt: 0.0, dt_fact: 1.0, no_grow: false, retries: 0, max_cou_mult: 0.0 }
+    }
+}
+
+/// Result of one accepted step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The step taken.
+    pub dt: f64,
+    /// Its error / err_tol... the error itself (relative norm).
+    pub error: f64,
+    /// dt / physics step at the start of the step.
+    pub cou_mult: f64,
+    /// Retries spent on this step.
+    pub retries: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepError<E> {
+    #[error(transparent)]
+    System(E),
+    #[error("time step fell to {dt:.3e} s after {retries} retries at t = {t:.6e} s (error {error:.3e})")]
+    TooSmall { dt: f64, t: f64, retries: u32, error: f64 },
+}
+
+/// The largest change of dt in one adjustment, and the smallest.
+const MAX_GROW: f64 = 1.5;
+const MIN_SHRINK: f64 = 0.2;
+/// The error the Runge–Kutta factor aims at, in units of err_tol: the middle
+/// of the keep band [0.5, 0.7].
+const TARGET: f64 = 0.6;
+/// A retry that leaves dt below this fraction of the physics step is hopeless.
+const MIN_DT_FRACTION: f64 = 1e-8;
+/// Retries of one step before giving up.
+const MAX_RETRIES: u32 = 40;
+
+/// Advance y (with its rates k1 at t) by one accepted step, no longer than
+/// `dt_limit` (a dump or end time ahead). On return y holds the new state
+/// and k1 the rates there (first same as last).
+pub fn step<S: System>(
+    sys: &mut S,
+    cfg: &StepperConfig,
+    st: &mut StepperState,
+    t: f64,
+    y: &mut S::State,
+    k1: &mut S::Rates,
+    y_tmp: &mut S::State,
+    dt_limit: f64,
+) -> Result<StepReport, StepError<S::Error>>
+where
+    S::State: Clone,
+{
+    use tableau::*;
+    let dt_phys = sys.physics_dt(k1);
+    let cap = cfg.max_cou_mult * dt_phys;
+    let mut dt = if !cfg.error_control {
+        cfg.courant * dt_phys
+    } else if st.dt <= 0.0 {
+        cfg.first_step * dt_phys
+    } else {
+        st.dt.min(cap)
+    };
+    // Clip to land on the next output time; the unclipped dt is remembered.
+    let clipped = dt >= dt_limit;
+    let mut dt_try = if clipped { dt_limit } else { dt };
+    let mut retries = 0u32;
+    loop {
+        sys.combine(y, dt_try, &[(A21, k1)], y_tmp);
+        let k2 = sys.rates(t + C2 * dt_try, y_tmp).map_err(StepError::System)?;
+        sys.combine(y, dt_try, &[(A31, k1), (A32, &k2)], y_tmp);
+        let k3 = sys.rates(t + C3 * dt_try, y_tmp).map_err(StepError::System)?;
+        sys.combine(y, dt_try, &[(B1, k1), (B2, &k2), (B3, &k3)], y_tmp);
+        // The stage at the new state; a failure here (e.g. a negative
+        // density) is treated as a rejected step when error control is on.
+        let k4 = sys.rates(t + dt_try, y_tmp);
+        let (error, k4) = match k4 {
+            Ok(k4) => {
+                let e = sys.error_norm(y, dt_try, &[(E1, k1), (E2, &k2), (E3, &k3), (E4, &k4)]);
+                (e, Some(k4))
+            }
+            Err(e) if !cfg.error_control => return Err(StepError::System(e)),
+            Err(_) => (f64::INFINITY, None),
+        };
+        let ratio = error / cfg.err_tol;
+        let rk_fact = if error > 0.0 { (TARGET / ratio).cbrt() } else { MAX_GROW };
+        if cfg.error_control && !(ratio <= 1.5) {
+            // retry smaller
+            retries += 1;
+            st.retries += 1;
+            st.no_grow = true;
+            let f = if rk_fact.is_finite() { rk_fact.clamp(MIN_SHRINK, 0.9) } else { MIN_SHRINK };
+            dt_try *= f;
+            dt = dt_try;
+            if dt_try < MIN_DT_FRACTION * dt_phys || retries > MAX_RETRIES {
+                return Err(StepError::TooSmall { dt: dt_try, t, retries, error });
+            }
+            continue;
+        }
+        let k4 = match k4 {
+            Some(k) => k,
+            None => unreachable!("a failed stage is always retried under error control"),
+        };
+        // accepted
+        std::mem::swap(y, y_tmp);
+        *k1 = k4;
+        let cou = dt_try / dt_phys;
+        if cou > st.max_cou_mult {
+            st.max_cou_mult = cou;
+        }
+        let base = if clipped && retries == 0 { dt } else { dt_try };
+        let next = if !cfg.error_control {
+            base
+        } else if ratio < 0.5 {
+            if st.no_grow {
+                base
+            } else {
+                base * rk_fact.min(MAX_GROW)
+            }
+        } else if ratio < 0.7 {
+            base
+        } else {
+            base * rk_fact.clamp(MIN_SHRINK, 1.0)
+        };
+        st.no_grow = cfg.error_control && (retries > 0 || ratio >= 0.7);
+        st.dt_fact = if st.dt > 0.0 { next / st.dt } else { 1.0 };
+        st.dt = next;
+        return Ok(StepReport { dt: dt_try, error, cou_mult: cou, retries });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tableau::*;
+    use super::*;
+
+    /// Exact rational arithmetic is not available; these sums are of a few
+    /// terms of order one.
+    const ORDER_TOL: f64 = 1e-14;
+
+    #[test]
+    fn order_conditions() {
+        let c = [0.0, C2, C3, 1.0];
+        let b = [B1, B2, B3, 0.0];
+        let bs = [533.0 / 2106.0, 0.0, 800.0 / 1053.0, -1.0 / 78.0];
+        let a = [[0.0; 4], [A21, 0.0, 0.0, 0.0], [A31, A32, 0.0, 0.0], [B1, B2, B3, 0.0]];
+        for (i, row) in a.iter().enumerate() {
+            let s: f64 = row.iter().sum();
+            assert!((s - c[i]).abs() < ORDER_TOL, "row sum {i}");
+        }
+        let dot = |u: &[f64; 4], v: &[f64; 4]| u.iter().zip(v).map(|(x, y)| x * y).sum::<f64>();
+        let c2 = [0.0, C2 * C2, C3 * C3, 1.0];
+        let ac: [f64; 4] = std::array::from_fn(|i| dot(&a[i], &c));
+        // 2nd order
+        assert!((b.iter().sum::<f64>() - 1.0).abs() < ORDER_TOL);
+        assert!((dot(&b, &c) - 0.5).abs() < ORDER_TOL);
+        // 3rd order
+        assert!((bs.iter().sum::<f64>() - 1.0).abs() < ORDER_TOL);
+        assert!((dot(&bs, &c) - 0.5).abs() < ORDER_TOL);
+        assert!((dot(&bs, &c2) - 1.0 / 3.0).abs() < ORDER_TOL);
+        assert!((dot(&bs, &ac) - 1.0 / 6.0).abs() < ORDER_TOL);
+        // error weights sum to zero
+        assert!((E1 + E2 + E3 + E4).abs() < ORDER_TOL);
+    }
+
+    /// y' = λ y, scalar.
+    struct Decay {
+        lambda: f64,
+        evals: usize,
+    }
+    impl System for Decay {
+        type State = f64;
+        type Rates = f64;
+        type Error = ();
+        fn rates(&mut self, _t: f64, y: &f64) -> Result<f64, ()> {
+            self.evals += 1;
+            Ok(self.lambda * y)
+        }
+        fn combine(&self, y: &f64, dt: f64, terms: &[(f64, &f64)], out: &mut f64) {
+            *out = y + dt * terms.iter().map(|(c, r)| c * **r).sum::<f64>();
+        }
+        fn error_norm(&self, y: &f64, dt: f64, terms: &[(f64, &f64)]) -> f64 {
+            (dt * terms.iter().map(|(c, r)| c * **r).sum::<f64>()).abs() / y.abs()
+        }
+        fn physics_dt(&self, _r: &f64) -> f64 {
+            1.0 / self.lambda.abs()
+        }
+    }
+
+    fn integrate(tol: f64, t_end: f64) -> (f64, u64, usize, u64) {
+        let mut sys = Decay { lambda: -1.0, evals: 0 };
+        let cfg = StepperConfig { err_tol: tol, error_control: true, max_cou_mult: 5.0, courant: 0.5, first_step: 0.1 };
+        let mut st = StepperState::default();
+        let (mut t, mut y, mut tmp) = (0.0, 1.0, 0.0);
+        let mut k = sys.rates(0.0, &y).unwrap();
+        let mut steps = 0;
+        while t < t_end {
+            let r = step(&mut sys, &cfg, &mut st, t, &mut y, &mut k, &mut tmp, t_end - t).unwrap();
+            t += r.dt;
+            steps += 1;
+        }
+        assert!((t - t_end).abs() < 1e-12, "lands on the end time");
+        (y, st.retries, sys.evals, steps)
+    }
+
+    #[test]
+    fn global_error_follows_tolerance() {
+        let exact = (-2.0f64).exp();
+        let (y3, _, _, n3) = integrate(1e-3, 2.0);
+        let (y5, _, _, n5) = integrate(1e-5, 2.0);
+        let e3 = (y3 - exact).abs() / exact;
+        let e5 = (y5 - exact).abs() / exact;
+        // the local error per step is held near 0.6 tol; globally the error
+        // stays within a small multiple of tol and falls with it
+        assert!(e3 < 20.0 * 1e-3 && e5 < 20.0 * 1e-5, "{e3} {e5}");
+        assert!(e5 < e3 / 10.0);
+        // a 3rd-order error estimate means steps grow as tol^(-1/3)
+        let ratio = n5 as f64 / n3 as f64;
+        assert!(ratio > 2.5 && ratio < 8.0, "steps {n3} -> {n5}");
+    }
+
+    #[test]
+    fn first_same_as_last_uses_three_evaluations_per_step() {
+        let (_, retries, evals, steps) = integrate(1e-4, 1.0);
+        assert_eq!(retries, 0);
+        assert_eq!(evals, 1 + 3 * steps);
+    }
+
+    #[test]
+    fn stiff_start_is_retried_not_accepted() {
+        // a first step far too large must be redone, and the retry counted
+        let mut sys = Decay { lambda: -1.0, evals: 0 };
+        let cfg = StepperConfig { err_tol: 1e-6, error_control: true, max_cou_mult: 5.0, courant: 0.5, first_step: 5.0 };
+        let mut st = StepperState::default();
+        let (mut y, mut tmp) = (1.0, 0.0);
+        let mut k = sys.rates(0.0, &y).unwrap();
+        let r = step(&mut sys, &cfg, &mut st, 0.0, &mut y, &mut k, &mut tmp, 10.0).unwrap();
+        assert!(r.retries > 0 && st.retries == r.retries as u64);
+        assert!(r.error <= 1.5 * cfg.err_tol);
+        assert!(st.no_grow);
+    }
+}
