@@ -3,3 +3,5 @@ pub mod eos;
 pub mod materials;
 pub mod particles;
 pub mod script;
+pub mod kernel;
+pub mod tree;

@@ -1,0 +1,481 @@
+//! Neighbour search by a spatial tree (manual §1.3 "Neighbors": rebuilt each
+//! timestep with an octree, O(N log N)).
+//!
+//! The tree splits only the active dimensions: a binary tree in 1D, a
+//! quadtree in 2D and an octree in 3D. Each node is cut at the centre of the
+//! tight bounding box of its own particles into up to 2^d non-empty
+//! children, stored contiguously in Morton order, so clusters refine
+//! adaptively and tree order is spatially local. A node becomes a leaf when
+//! it holds at most [`LEAF_SIZE`] particles, when its box is degenerate (all
+//! particles coincident along every active axis) or at [`MAX_DEPTH`]; many
+//! coincident particles therefore end in one leaf and cannot recurse
+//! forever. The build is iterative and permutes indices; the tree keeps its
+//! own packed copy of (x, h) in tree order so leaf scans are sequential.
+//!
+//! # Pair rule
+//! Particles i and j (i ≠ j) interact when
+//!
+//! ```text
+//! |x_i − x_j| < support · h̄_ij,   h̄_ij = (h_i + h_j)/2,
+//! ```
+//!
+//! evaluated as `|x_i − x_j|² < (0.5·support·(h_i + h_j))²` in that exact
+//! order of operations by [`interacts`]. The rule is symmetric bit for bit,
+//! so j ∈ list(i) ⇔ i ∈ list(j), and the force loop evaluates the kernel
+//! with h̄_ij so both members of a pair agree and pair forces are
+//! antisymmetric. Each node stores its bounding box and the largest h in
+//! its subtree; a node is skipped when the distance from x_i to its box is
+//! already at least `0.5·support·(h_i + h_max)`. Rounding is monotone, so
+//! this prune never drops a pair that [`interacts`] accepts: the tree gives
+//! exactly the brute-force lists.
+//!
+//! Code names: `pos` = x, `h` = h, `support` = the kernel support in units
+//! of h (2 for the cubic spline), `hmax` = max h in a subtree.
+
+use rayon::prelude::*;
+
+use crate::particles::Vec3;
+
+/// Largest number of particles in a leaf (a cache-friendly bucket).
+pub const LEAF_SIZE: usize = 12;
+
+/// Depth at which splitting stops whatever the leaf holds: 2^-60 of the root
+/// box is below f64 resolution, so deeper cuts separate nothing.
+pub const MAX_DEPTH: usize = 60;
+
+/// Query particles per parallel work item in [`neighbour_lists`]; fixed, so
+/// the work split never depends on the thread count.
+const QUERY_CHUNK: usize = 512;
+
+/// The pair rule of the module header; the single definition that the tree
+/// and the brute-force reference both use.
+#[inline]
+pub fn interacts(xi: &Vec3, xj: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
+    let reach = 0.5 * support * (hi + hj);
+    (xi - xj).norm_squared() < reach * reach
+}
+
+/// One tree node: tight bounding box, max h, a range of the permutation and
+/// a contiguous run of children (none for a leaf).
+#[derive(Debug, Clone)]
+struct Node {
+    lo: [f64; 3],
+    hi: [f64; 3],
+    hmax: f64,
+    start: u32,
+    end: u32,
+    first_child: u32,
+    n_child: u32,
+}
+
+impl Node {
+    /// Squared distance from `x` to the box (0 inside).
+    #[inline]
+    fn dist2(&self, x: &[f64; 3]) -> f64 {
+        let mut d2 = 0.0;
+        for a in 0..3 {
+            let d = if x[a] < self.lo[a] {
+                self.lo[a] - x[a]
+            } else if x[a] > self.hi[a] {
+                x[a] - self.hi[a]
+            } else {
+                0.0
+            };
+            d2 += d * d;
+        }
+        d2
+    }
+}
+
+/// A spatial tree over a set of particles; see the module header.
+#[derive(Debug, Clone)]
+pub struct Tree {
+    dim: usize,
+    nodes: Vec<Node>,
+    /// Particle index at each tree slot.
+    perm: Vec<u32>,
+    /// (x, y, z, h) at each tree slot, packed for sequential leaf scans.
+    packed: Vec<[f64; 4]>,
+}
+
+impl Tree {
+    /// Build over `pos[..]` (real particles first, then ghosts if any) with
+    /// smoothing lengths `h`. Only the first `dim` coordinates are split;
+    /// the others still enter distances, so they should be equal (zero).
+    pub fn build(pos: &[Vec3], h: &[f64], dim: usize) -> Tree {
+        debug_assert_eq!(pos.len(), h.len());
+        debug_assert!((1..=3).contains(&dim));
+        debug_assert!(pos.len() < u32::MAX as usize);
+        let n = pos.len();
+        let dim = dim.clamp(1, 3);
+        let mut perm: Vec<u32> = (0..n as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 1);
+        if n > 0 {
+            Builder {
+                pos,
+                h,
+                dim,
+                scratch: vec![0; n],
+                codes: vec![0; n],
+            }
+            .run(&mut perm, &mut nodes);
+        }
+        let packed = perm
+            .iter()
+            .map(|&p| {
+                let x = &pos[p as usize];
+                [x[0], x[1], x[2], h[p as usize]]
+            })
+            .collect();
+        Tree {
+            dim,
+            nodes,
+            perm,
+            packed,
+        }
+    }
+
+    /// Active dimensions of the tree.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Number of particles in the tree.
+    pub fn len(&self) -> usize {
+        self.perm.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.perm.is_empty()
+    }
+
+    /// Calls `f(j)` for every j != i with |x_i - x_j| < support * (h_i + h_j)/2
+    /// (the rule of [`interacts`]); the order is tree order, not sorted.
+    pub fn for_each_neighbour(
+        &self,
+        pos: &[Vec3],
+        h: &[f64],
+        i: usize,
+        support: f64,
+        mut f: impl FnMut(usize),
+    ) {
+        let xi = pos[i];
+        let hi = h[i];
+        let xa = [xi[0], xi[1], xi[2]];
+        let half = 0.5 * support;
+        self.walk(
+            |node| {
+                let reach = half * (hi + node.hmax);
+                node.dist2(&xa) < reach * reach
+            },
+            |slot| {
+                let [x, y, z, hj] = self.packed[slot];
+                let j = self.perm[slot] as usize;
+                if j != i && interacts(&xi, &Vec3::new(x, y, z), hi, hj, support) {
+                    f(j);
+                }
+            },
+        );
+    }
+
+    /// All particles j with |x − x_j| < r, appended to `out` after clearing
+    /// it, in ascending index order (for probes and bonds).
+    pub fn within(&self, pos: &[Vec3], x: Vec3, r: f64, out: &mut Vec<usize>) {
+        debug_assert_eq!(pos.len(), self.len());
+        out.clear();
+        let xa = [x[0], x[1], x[2]];
+        let r2 = r * r;
+        self.walk(
+            |node| node.dist2(&xa) < r2,
+            |slot| {
+                let [px, py, pz, _] = self.packed[slot];
+                if (x - Vec3::new(px, py, pz)).norm_squared() < r2 {
+                    out.push(self.perm[slot] as usize);
+                }
+            },
+        );
+        out.sort_unstable();
+    }
+
+    /// The k nearest particles to particle i (excluding i), nearest first,
+    /// ties by index. Fewer than k when the tree holds fewer others.
+    pub fn nearest(&self, pos: &[Vec3], i: usize, k: usize) -> Vec<usize> {
+        debug_assert_eq!(pos.len(), self.len());
+        if k == 0 {
+            return Vec::new();
+        }
+        let xi = pos[i];
+        let xa = [xi[0], xi[1], xi[2]];
+        // Best candidates so far, kept sorted by (d², j); k is small for bonds.
+        let mut best: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+        let mut stack = vec![0u32];
+        while let Some(id) = stack.pop() {
+            let node = &self.nodes[id as usize];
+            // Keep a box at equal distance: it may hold a tie of lower index.
+            if best.len() == k && node.dist2(&xa) > best[k - 1].0 {
+                continue;
+            }
+            if node.n_child == 0 {
+                for slot in node.start as usize..node.end as usize {
+                    let j = self.perm[slot] as usize;
+                    if j == i {
+                        continue;
+                    }
+                    let [x, y, z, _] = self.packed[slot];
+                    let cand = ((xi - Vec3::new(x, y, z)).norm_squared(), j);
+                    if best.len() == k && !lex_less(cand, best[k - 1]) {
+                        continue;
+                    }
+                    let at = best.partition_point(|&b| lex_less(b, cand));
+                    best.insert(at, cand);
+                    best.truncate(k);
+                }
+            } else {
+                // Visit the nearest child first so the bound tightens early.
+                let kids = node.first_child..node.first_child + node.n_child;
+                let mut order: Vec<(f64, u32)> = kids
+                    .map(|c| (self.nodes[c as usize].dist2(&xa), c))
+                    .collect();
+                order.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+                stack.extend(order.into_iter().map(|(_, c)| c));
+            }
+        }
+        best.into_iter().map(|(_, j)| j).collect()
+    }
+
+    /// Depth-first walk: descend into nodes `open` accepts and call `leaf`
+    /// on every slot of each accepted leaf.
+    #[inline]
+    fn walk(&self, open: impl Fn(&Node) -> bool, mut leaf: impl FnMut(usize)) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = [0u32; 8 * MAX_DEPTH + 8];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            if !open(node) {
+                continue;
+            }
+            if node.n_child == 0 {
+                for slot in node.start as usize..node.end as usize {
+                    leaf(slot);
+                }
+            } else {
+                // Reverse push so children pop in Morton order.
+                for c in (node.first_child..node.first_child + node.n_child).rev() {
+                    stack[top] = c;
+                    top += 1;
+                }
+            }
+        }
+    }
+}
+
+/// Strict lexicographic order on (d², index).
+#[inline]
+fn lex_less(a: (f64, usize), b: (f64, usize)) -> bool {
+    a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
+}
+
+/// State of the iterative build.
+struct Builder<'a> {
+    pos: &'a [Vec3],
+    h: &'a [f64],
+    dim: usize,
+    scratch: Vec<u32>,
+    codes: Vec<u8>,
+}
+
+impl Builder<'_> {
+    /// Build the tree: nodes are created when their parent is split, so
+    /// siblings sit together; a work stack of (node, depth) replaces
+    /// recursion.
+    fn run(mut self, perm: &mut [u32], nodes: &mut Vec<Node>) {
+        nodes.push(self.make_node(perm, 0, perm.len()));
+        let mut work = vec![(0usize, 0usize)];
+        while let Some((id, depth)) = work.pop() {
+            let (start, end) = (nodes[id].start as usize, nodes[id].end as usize);
+            if end - start <= LEAF_SIZE || depth >= MAX_DEPTH {
+                continue;
+            }
+            let (lo, hi) = (nodes[id].lo, nodes[id].hi);
+            let mid: [f64; 3] = std::array::from_fn(|a| 0.5 * (lo[a] + hi[a]));
+            // Degenerate box: all particles coincide on the active axes.
+            if (0..self.dim).all(|a| lo[a] == hi[a]) {
+                continue;
+            }
+            let counts = self.partition(&mut perm[start..end], &mid);
+            let first = nodes.len();
+            let mut s = start;
+            for &c in counts.iter().filter(|&&c| c > 0) {
+                let child = self.make_node(perm, s, s + c);
+                nodes.push(child);
+                s += c;
+            }
+            let n_child = nodes.len() - first;
+            if n_child == 1 {
+                // All in one child: the box shrinks, so keep the node and
+                // split it again rather than add an empty level.
+                let only = nodes.pop().expect("one child was pushed");
+                nodes[id] = only;
+                work.push((id, depth + 1));
+                continue;
+            }
+            nodes[id].first_child = first as u32;
+            nodes[id].n_child = n_child as u32;
+            // Push in reverse so the first child is built first (locality).
+            work.extend((first..nodes.len()).rev().map(|c| (c, depth + 1)));
+        }
+    }
+
+    /// A node over `perm[start..end]` with its tight box and max h.
+    fn make_node(&self, perm: &[u32], start: usize, end: usize) -> Node {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut hmax = f64::NEG_INFINITY;
+        for &p in &perm[start..end] {
+            let x = &self.pos[p as usize];
+            for a in 0..3 {
+                lo[a] = lo[a].min(x[a]);
+                hi[a] = hi[a].max(x[a]);
+            }
+            hmax = hmax.max(self.h[p as usize]);
+        }
+        Node {
+            lo,
+            hi,
+            hmax,
+            start: start as u32,
+            end: end as u32,
+            first_child: 0,
+            n_child: 0,
+        }
+    }
+
+    /// Stable counting sort of `range` into the 2^dim children around `mid`;
+    /// returns the child counts in Morton order.
+    fn partition(&mut self, range: &mut [u32], mid: &[f64; 3]) -> [usize; 8] {
+        let mut counts = [0usize; 8];
+        let codes = &mut self.codes[..range.len()];
+        for (c, &p) in codes.iter_mut().zip(range.iter()) {
+            let x = &self.pos[p as usize];
+            let mut code = 0u8;
+            for a in 0..self.dim {
+                code |= u8::from(x[a] >= mid[a]) << a;
+            }
+            *c = code;
+            counts[code as usize] += 1;
+        }
+        let mut offset = [0usize; 8];
+        for k in 1..8 {
+            offset[k] = offset[k - 1] + counts[k - 1];
+        }
+        let scratch = &mut self.scratch[..range.len()];
+        for (&c, &p) in codes.iter().zip(range.iter()) {
+            scratch[offset[c as usize]] = p;
+            offset[c as usize] += 1;
+        }
+        range.copy_from_slice(scratch);
+        counts
+    }
+}
+
+/// CSR neighbour lists for the first `n_query` particles (the real ones),
+/// each list sorted by j ascending — deterministic regardless of thread
+/// count.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct NeighbourList {
+    /// List i is `j[start[i]..start[i+1]]`; length n_query + 1.
+    pub start: Vec<u32>,
+    pub j: Vec<u32>,
+}
+
+impl NeighbourList {
+    /// Neighbours of particle i, ascending.
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.j[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Total number of (i, j) entries (each symmetric pair between two
+    /// query particles counts twice).
+    pub fn n_pairs(&self) -> usize {
+        self.j.len()
+    }
+
+    /// Number of query particles.
+    pub fn len(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Concatenate per-chunk (counts, flat lists) in chunk order.
+    fn from_chunks(chunks: Vec<(Vec<u32>, Vec<u32>)>, n_query: usize) -> Self {
+        let total: usize = chunks.iter().map(|(_, j)| j.len()).sum();
+        debug_assert!(total < u32::MAX as usize);
+        let mut start = Vec::with_capacity(n_query + 1);
+        let mut j = Vec::with_capacity(total);
+        start.push(0u32);
+        for (counts, flat) in chunks {
+            for c in counts {
+                let last = *start.last().expect("start is never empty");
+                start.push(last + c);
+            }
+            j.extend_from_slice(&flat);
+        }
+        debug_assert_eq!(start.len(), n_query + 1);
+        NeighbourList { start, j }
+    }
+}
+
+/// Parallel (rayon) construction; identical output for any thread count.
+/// Work is cut into fixed chunks of query indices whose results are joined
+/// in index order.
+pub fn neighbour_lists(
+    tree: &Tree,
+    pos: &[Vec3],
+    h: &[f64],
+    n_query: usize,
+    support: f64,
+) -> NeighbourList {
+    debug_assert!(n_query <= pos.len());
+    debug_assert_eq!(pos.len(), tree.len());
+    let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n_query.div_ceil(QUERY_CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let range = c * QUERY_CHUNK..((c + 1) * QUERY_CHUNK).min(n_query);
+            let mut counts = Vec::with_capacity(range.len());
+            let mut flat = Vec::new();
+            for i in range {
+                let before = flat.len();
+                tree.for_each_neighbour(pos, h, i, support, |j| flat.push(j as u32));
+                flat[before..].sort_unstable();
+                counts.push((flat.len() - before) as u32);
+            }
+            (counts, flat)
+        })
+        .collect();
+    NeighbourList::from_chunks(chunks, n_query)
+}
+
+/// O(N²) reference with the same rule, for tests.
+pub fn brute_force_lists(pos: &[Vec3], h: &[f64], n_query: usize, support: f64) -> NeighbourList {
+    debug_assert!(n_query <= pos.len());
+    let mut counts = Vec::with_capacity(n_query);
+    let mut flat = Vec::new();
+    for i in 0..n_query {
+        let before = flat.len();
+        for j in 0..pos.len() {
+            if j != i && interacts(&pos[i], &pos[j], h[i], h[j], support) {
+                flat.push(j as u32);
+            }
+        }
+        counts.push((flat.len() - before) as u32);
+    }
+    NeighbourList::from_chunks(vec![(counts, flat)], n_query)
+}
