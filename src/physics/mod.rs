@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use crate::boundary::{make_ghosts, Ghosts, Wall};
 use crate::eos::Eos;
-use crate::kernel::{CubicSpline, Kernel};
+use crate::kernel::{Kernel, KernelChoice};
 use crate::particles::{Evolved, Rates, Vec3};
 use crate::timers::{Phase as T, Timers};
 use crate::tree::{neighbour_lists, NeighbourList, Tree};
@@ -25,7 +25,7 @@ use pair::{hydro_pair, PairGeom, PairParams, Side};
 #[derive(Debug, Clone)]
 pub struct PhysicsConfig {
     pub dim: usize,
-    pub kernel: CubicSpline,
+    pub kernel: KernelChoice,
     pub continuity: bool,
     pub alt_pressure: bool,
     pub av_alpha: f64,
