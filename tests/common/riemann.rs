@@ -160,7 +160,7 @@ impl Riemann {
         }
 
         let mut p = initial_guess(left, right, c_l, c_r, gamma).clamp(lo, hi);
-        if p <= 0.0 {
+        if p.is_nan() || p <= 0.0 {
             p = 0.5 * hi;
         }
         let mut iterations = 0;
