@@ -280,9 +280,10 @@ mod tests {
         }
     }
 
-    fn integrate(tol: f64, t_end: f64) -> (f64, u64, usize, usize) {
+    fn integrate(tol: f64, t_end: f64) -> (f64, u64, usize, usize, f64) {
         let mut sys = Decay { lambda: -1.0, evals: 0 };
-        let cfg = StepperConfig { err_tol: tol, error_control: true, max_cou_mult: 5.0, courant: 0.5, first_step: 0.1 };
+        // a cap far above the steps the tolerance allows, so only the error rules
+        let cfg = StepperConfig { err_tol: tol, error_control: true, max_cou_mult: 100.0, courant: 0.5, first_step: 0.1 };
         let mut st = StepperState::default();
         let (mut t, mut y, mut tmp) = (0.0, 1.0, 0.0);
         let mut k = sys.rates(0.0, &y).unwrap();
@@ -293,14 +294,14 @@ mod tests {
             steps += 1;
         }
         assert!((t - t_end).abs() < 1e-12, "lands on the end time");
-        (y, st.retries, sys.evals, steps)
+        (y, st.retries, sys.evals, steps, st.dt)
     }
 
     #[test]
     fn global_error_follows_tolerance() {
         let exact = (-2.0f64).exp();
-        let (y3, _, _, n3) = integrate(1e-3, 2.0);
-        let (y5, _, _, n5) = integrate(1e-5, 2.0);
+        let (y3, _, _, _, dt3) = integrate(1e-3, 2.0);
+        let (y5, _, _, _, dt5) = integrate(1e-5, 2.0);
         let e3 = (y3 - exact).abs() / exact;
         let e5 = (y5 - exact).abs() / exact;
         // The local error estimate is held near 0.6 tol. On a linear problem
@@ -310,14 +311,14 @@ mod tests {
         const GLOBAL_ERR_FACTOR: f64 = 100.0;
         assert!(e3 < GLOBAL_ERR_FACTOR * 1e-3 && e5 < GLOBAL_ERR_FACTOR * 1e-5, "{e3} {e5}");
         assert!(e5 < e3 / 10.0);
-        // a 3rd-order error estimate means steps grow as tol^(-1/3)
-        let ratio = n5 as f64 / n3 as f64;
-        assert!(ratio > 2.5 && ratio < 8.0, "steps {n3} -> {n5}");
+        // an estimate of order dt³–dt⁴ means steps scale as tol^(1/3)…tol^(1/4)
+        let ratio = dt3 / dt5;
+        assert!(ratio > 2.5 && ratio < 6.0, "steps {dt3} -> {dt5}");
     }
 
     #[test]
     fn first_same_as_last_uses_three_evaluations_per_step() {
-        let (_, retries, evals, steps) = integrate(1e-4, 1.0);
+        let (_, retries, evals, steps, _) = integrate(1e-4, 1.0);
         assert_eq!(retries, 0);
         assert_eq!(evals, 1 + 3 * steps);
     }
