@@ -3,3 +3,6 @@ pub mod eos;
 pub mod materials;
 pub mod particles;
 pub mod script;
+pub mod cdat;
+pub mod dump;
+pub mod fsutil;
