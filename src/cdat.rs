@@ -328,9 +328,10 @@ pub fn format_row(values: &[f64], columns: &[String], row: usize) -> Result<Stri
     Ok(line)
 }
 
-/// Write a whole table. Nothing is written past the first error, but bytes
-/// before it may be: write through `crate::fsutil::write_atomic`.
-pub fn write_table(w: &mut impl Write, t: &Table) -> Result<(), CdatError> {
+/// Everything [`write_table`] checks before writing a byte: shapes, names,
+/// units, metadata and that every value is finite.
+pub fn check_table(t: &Table) -> Result<(), CdatError> {
+    check_header(&t.meta, &t.columns, &t.units)?;
     if t.data.len() != t.columns.len() {
         return Err(bad(format!(
             "{} data columns for {} names",
@@ -346,7 +347,6 @@ pub fn write_table(w: &mut impl Write, t: &Table) -> Result<(), CdatError> {
             t.rows
         )));
     }
-    // Check every value before writing any, so a bad value leaves no half file.
     for (j, col) in t.data.iter().enumerate() {
         if let Some(row) = col.iter().position(|x| !x.is_finite()) {
             return Err(CdatError::NonFinite {
@@ -356,6 +356,17 @@ pub fn write_table(w: &mut impl Write, t: &Table) -> Result<(), CdatError> {
             });
         }
     }
+    for (k, v) in &t.meta {
+        format_meta(k, v)?;
+    }
+    Ok(())
+}
+
+/// Write a whole table. Every check of [`check_table`] runs before the first
+/// byte; only an I/O error can leave a partial file, so write through
+/// `crate::fsutil::write_atomic`.
+pub fn write_table(w: &mut impl Write, t: &Table) -> Result<(), CdatError> {
+    check_table(t)?;
     write_header(w, &t.meta, &t.columns, &t.units, Some(t.rows))?;
     let mut values = vec![0.0; t.columns.len()];
     for row in 0..t.rows {
