@@ -124,8 +124,14 @@ const fn int(f: Field, min: i64, max: i64) -> Field {
 
 fn ignore(_: &mut Particles, _: usize, _: f64) {}
 
+/// |x|, scaled so that huge coordinates do not overflow.
 fn radius(x: &Vec3) -> f64 {
-    x.norm()
+    let big = x.amax();
+    if big == 0.0 {
+        0.0
+    } else {
+        big * (x / big).norm()
+    }
 }
 
 use DimRule::{All, AtLeast};
@@ -182,7 +188,7 @@ pub static FIELDS: &[Field] = &[
         |p, i| {
             let r = radius(&p.s.x[i]);
             if r > 0.0 {
-                p.s.v[i].dot(&p.s.x[i]) / r
+                p.s.v[i].dot(&(p.s.x[i] / r))
             } else {
                 0.0
             }
