@@ -4,7 +4,7 @@
 //! rows are appended and synced one by one.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::SystemTime;
 
 use crate::cdat::{self, MetaValue, Table};

@@ -330,7 +330,6 @@ pub fn run(
         let mut rhs = Rhs { cfg, m: &m, region: &region, pnum: &pnum, hist: &hist, cs: &cs, scratch: &mut scratch, timers };
         rhs.rates(st.time, &y)?
     };
-    let mut last_diag = k1.diag;
     while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
         let t_next_dump = next_time(spec.max_time, spec.restart_dumps, st.n_restart)
             .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
@@ -356,7 +355,6 @@ pub fn run(
         commit(p, &k1);
         hist.clone_from(&p.eos_hist);
         cs.clone_from(&p.cs);
-        last_diag = k1.diag;
 
         timers.start(T::Io);
         let totals = Totals::of(p, n_regions);
@@ -365,7 +363,7 @@ pub fn run(
         let plot_due = st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12);
         let finished = st.time >= spec.max_time * (1.0 - 1e-12) || st.step >= spec.max_steps;
         if restart_due || plot_due || finished || out.every_step() {
-            out.screen_step(spec, p, st, &totals, &last_diag);
+            out.screen_step(spec, p, st, &totals, &k1.diag);
         }
         if hist_due {
             st.n_hist += 1;
