@@ -15,3 +15,6 @@ pub mod sim;
 pub mod stepper;
 pub mod timers;
 pub mod tree;
+pub mod cli;
+pub mod driver;
+pub mod modules;
