@@ -21,7 +21,11 @@ impl Span {
     }
     /// A span for values that do not come from a deck (defaults, `.par` synthesis).
     pub fn builtin() -> Self {
-        Span { file: Arc::from("<builtin>"), line: 0, col: 0 }
+        Span {
+            file: Arc::from("<builtin>"),
+            line: 0,
+            col: 0,
+        }
     }
 }
 

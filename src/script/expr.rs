@@ -1,0 +1,319 @@
+//! Expressions and value lists of the input-script language
+//! (manual §3.1 units example, §3.3 `gamma = 5/3`; docs/input-language.md).
+//!
+//! Grammar, loosest first (`^` is right-associative and binds tighter than
+//! a unary sign, so `-2^2 = -4` and `2^3^2 = 512`):
+//!
+//! ```text
+//! sum     := product (('+' | '-') product)*
+//! product := unary (('*' | '/') unary)*
+//! unary   := ('-' | '+') unary | power
+//! power   := primary ('^' unary)?
+//! primary := number | 'pi' | variable | '(' sum ')'
+//! ```
+//!
+//! Expressions are evaluated as they are parsed; a value list is parsed
+//! greedily: a value ends where the next token cannot continue it.
+
+use super::ast::{Arg, Span, Value};
+use super::error::{ScriptError, ScriptErrorKind};
+use super::lexer::{Line, Tok, Token};
+
+/// Deepest nesting of parentheses and unary signs; guards the stack.
+pub const MAX_DEPTH: usize = 256;
+
+/// Identifiers that read as booleans when they stand alone.
+pub fn bool_word(s: &str) -> Option<bool> {
+    match s {
+        "true" | "on" | "yes" => Some(true),
+        "false" | "off" | "no" => Some(false),
+        _ => None,
+    }
+}
+
+/// Names a user variable may not take.
+pub fn is_reserved(s: &str) -> bool {
+    s == "pi" || bool_word(s).is_some()
+}
+
+/// Cursor over the tokens of one line, with variable lookup.
+pub struct ExprParser<'l, 'a, 'v> {
+    line: &'l Line<'a>,
+    toks: &'l [Token],
+    pub pos: usize,
+    lookup: &'v dyn Fn(&str) -> Option<f64>,
+    depth: usize,
+}
+
+impl<'l, 'a, 'v> ExprParser<'l, 'a, 'v> {
+    pub fn new(
+        line: &'l Line<'a>,
+        toks: &'l [Token],
+        pos: usize,
+        lookup: &'v dyn Fn(&str) -> Option<f64>,
+    ) -> Self {
+        ExprParser {
+            line,
+            toks,
+            pos,
+            lookup,
+            depth: 0,
+        }
+    }
+
+    fn peek(&self) -> Option<&'l Tok> {
+        self.toks.get(self.pos).map(|t| &t.tok)
+    }
+
+    fn peek_at(&self, k: usize) -> Option<&'l Tok> {
+        self.toks.get(self.pos + k).map(|t| &t.tok)
+    }
+
+    fn span_here(&self) -> Span {
+        match self.toks.get(self.pos) {
+            Some(t) => self.line.span_col(t.col),
+            None => self
+                .line
+                .span_at(self.toks.last().map_or(self.line.chars.len(), |t| t.end)),
+        }
+    }
+
+    fn found(&self) -> String {
+        self.peek()
+            .map_or_else(|| "end of line".to_string(), Tok::describe)
+    }
+
+    fn err(&self, span: Span, kind: ScriptErrorKind) -> ScriptError {
+        ScriptError::new(span, kind)
+    }
+
+    /// Parses the rest of the line as a value list: values separated by blanks
+    /// or commas, with an optional final `;`. May be empty.
+    pub fn value_list(&mut self) -> Result<Vec<Arg>, ScriptError> {
+        let mut args = Vec::new();
+        loop {
+            match self.peek() {
+                None => return Ok(args),
+                Some(Tok::Semi) => return self.final_semicolon(args),
+                _ => {}
+            }
+            args.push(self.value()?);
+            match self.peek() {
+                Some(Tok::Comma) => {
+                    self.pos += 1;
+                    if matches!(self.peek(), None | Some(Tok::Semi)) {
+                        let span = self.span_here();
+                        return Err(self.err(
+                            span,
+                            ScriptErrorKind::bad(format!(
+                                "expected a value after ',', found {}",
+                                self.found()
+                            )),
+                        ));
+                    }
+                }
+                Some(t) if t.is_binary_op() => {
+                    // Only reached after a string or boolean: no arithmetic on those.
+                    let span = self.span_here();
+                    return Err(self.err(
+                        span,
+                        ScriptErrorKind::bad(format!(
+                            "expected a number before {}, found {}",
+                            t.describe(),
+                            args.last().map_or(String::new(), |a| a.value.to_string())
+                        )),
+                    ));
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn final_semicolon(&mut self, args: Vec<Arg>) -> Result<Vec<Arg>, ScriptError> {
+        self.pos += 1;
+        if self.peek().is_some() {
+            let span = self.span_here();
+            return Err(self.err(
+                span,
+                ScriptErrorKind::bad(format!(
+                    "expected end of line after ';' (one statement per line), found {}",
+                    self.found()
+                )),
+            ));
+        }
+        Ok(args)
+    }
+
+    /// One value: a string, a boolean, a bare identifier, or an expression.
+    pub fn value(&mut self) -> Result<Arg, ScriptError> {
+        let span = self.span_here();
+        let next_is_op = self.peek_at(1).is_some_and(Tok::is_binary_op);
+        let value = match self.peek() {
+            Some(Tok::Str(s)) => {
+                self.pos += 1;
+                Value::Str(s.clone())
+            }
+            Some(Tok::Ident(w)) if !next_is_op && bool_word(w).is_some() => {
+                self.pos += 1;
+                Value::Bool(bool_word(w).unwrap_or_default())
+            }
+            Some(Tok::Ident(w)) if !next_is_op && w != "pi" && (self.lookup)(w).is_none() => {
+                self.pos += 1;
+                Value::Ident(w.clone())
+            }
+            _ => Value::Num(self.sum()?),
+        };
+        Ok(Arg { value, span })
+    }
+
+    fn sum(&mut self) -> Result<f64, ScriptError> {
+        let mut acc = self.product()?;
+        while let Some(op @ (Tok::Plus | Tok::Minus)) = self.peek() {
+            let span = self.span_here();
+            self.pos += 1;
+            let rhs = self.product()?;
+            acc = if *op == Tok::Plus {
+                acc + rhs
+            } else {
+                acc - rhs
+            };
+            self.finite(acc, span)?;
+        }
+        Ok(acc)
+    }
+
+    fn product(&mut self) -> Result<f64, ScriptError> {
+        let mut acc = self.unary()?;
+        while let Some(op @ (Tok::Star | Tok::Slash)) = self.peek() {
+            let span = self.span_here();
+            self.pos += 1;
+            let rhs = self.unary()?;
+            if *op == Tok::Star {
+                acc *= rhs;
+            } else {
+                if rhs == 0.0 {
+                    return Err(self.err(
+                        span,
+                        ScriptErrorKind::bad("division by zero: expected a non-zero divisor"),
+                    ));
+                }
+                acc /= rhs;
+            }
+            self.finite(acc, span)?;
+        }
+        Ok(acc)
+    }
+
+    fn unary(&mut self) -> Result<f64, ScriptError> {
+        match self.peek() {
+            Some(op @ (Tok::Plus | Tok::Minus)) => {
+                self.enter()?;
+                self.pos += 1;
+                let x = self.unary()?;
+                self.depth -= 1;
+                Ok(if *op == Tok::Minus { -x } else { x })
+            }
+            _ => self.power(),
+        }
+    }
+
+    fn power(&mut self) -> Result<f64, ScriptError> {
+        let base = self.primary()?;
+        if let Some(Tok::Caret) = self.peek() {
+            let span = self.span_here();
+            self.enter()?;
+            self.pos += 1;
+            let exp = self.unary()?;
+            self.depth -= 1;
+            let r = base.powf(exp);
+            self.finite(r, span)?;
+            return Ok(r);
+        }
+        Ok(base)
+    }
+
+    fn primary(&mut self) -> Result<f64, ScriptError> {
+        let span = self.span_here();
+        match self.peek() {
+            Some(Tok::Num(x)) => {
+                self.pos += 1;
+                Ok(*x)
+            }
+            Some(Tok::Ident(w)) => {
+                if let Some(x) = (self.lookup)(w) {
+                    self.pos += 1;
+                    Ok(x)
+                } else if w == "pi" {
+                    self.pos += 1;
+                    Ok(std::f64::consts::PI)
+                } else if bool_word(w).is_some() {
+                    Err(self.err(
+                        span,
+                        ScriptErrorKind::bad(format!(
+                            "expected a number in arithmetic, found boolean '{w}'"
+                        )),
+                    ))
+                } else {
+                    Err(self.err(span, ScriptErrorKind::UndefinedVariable { name: w.clone() }))
+                }
+            }
+            Some(Tok::LParen) => {
+                self.enter()?;
+                self.pos += 1;
+                let x = self.sum()?;
+                if self.peek() != Some(&Tok::RParen) {
+                    let here = self.span_here();
+                    return Err(self.err(
+                        here,
+                        ScriptErrorKind::bad(format!(
+                            "expected ')' to close the '(' at column {}, found {}",
+                            span.col,
+                            self.found()
+                        )),
+                    ));
+                }
+                self.pos += 1;
+                self.depth -= 1;
+                Ok(x)
+            }
+            Some(Tok::Str(_)) => Err(self.err(
+                span,
+                ScriptErrorKind::bad(format!(
+                    "expected a number in arithmetic, found {}",
+                    self.found()
+                )),
+            )),
+            _ => Err(self.err(
+                span,
+                ScriptErrorKind::bad(format!("expected a value, found {}", self.found())),
+            )),
+        }
+    }
+
+    fn enter(&mut self) -> Result<(), ScriptError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            let span = self.span_here();
+            return Err(self.err(
+                span,
+                ScriptErrorKind::bad(format!(
+                    "expression nested too deeply: expected at most {MAX_DEPTH} levels of parentheses or signs"
+                )),
+            ));
+        }
+        Ok(())
+    }
+
+    fn finite(&self, x: f64, span: Span) -> Result<(), ScriptError> {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(
+                span,
+                ScriptErrorKind::bad(format!(
+                    "expected a finite result, found {x} (overflow or invalid power)"
+                )),
+            ))
+        }
+    }
+}
