@@ -138,7 +138,9 @@ fn bad_numbers() {
 fn undefined_variable_has_its_own_span() {
     let e = err("Usec = 1.e-6\nmax_time = 2*Usecc\n");
     check(&e, "e.inp:2:14", &["undefined variable 'Usecc'"]);
-    assert!(matches!(e.kind, ScriptErrorKind::UndefinedVariable { ref name } if name == "Usecc"));
+    assert!(
+        matches!(e.kind, ScriptErrorKind::UndefinedVariable { ref name, .. } if name == "Usecc")
+    );
     check(
         &err("Mpa = MPa\n"),
         "e.inp:1:7",

@@ -40,8 +40,12 @@ pub enum ScriptErrorKind {
     #[error("{msg}")]
     BadExpression { msg: String },
     /// An identifier used in arithmetic that is neither a user variable nor `pi`.
-    #[error("undefined variable '{name}': expected a number, `pi` or a variable defined earlier with '{name} = value'")]
-    UndefinedVariable { name: String },
+    #[error("undefined variable '{name}': {}", undefined_tail(name, suggestions))]
+    UndefinedVariable {
+        name: String,
+        /// Close names of defined variables, best first (at most 3).
+        suggestions: Vec<String>,
+    },
     /// A read-only variable (made so under `constant`) assigned again.
     #[error("cannot re-assign '{name}': it was made constant at {first}")]
     ConstantReassigned { name: String, first: Span },
@@ -142,6 +146,14 @@ fn unknown_message(
         s.push_str(": expected one of the block's parameters or its end keyword");
     }
     s
+}
+
+fn undefined_tail(name: &str, suggestions: &[String]) -> String {
+    if suggestions.is_empty() {
+        format!("expected a number, `pi` or a variable defined earlier with '{name} = value'")
+    } else {
+        format!("did you mean {}?", or_list(suggestions))
+    }
 }
 
 /// `'a'`, `'a' or 'b'`, `'a', 'b' or 'c'`.

@@ -254,7 +254,13 @@ impl<'l, 'a, 'v> ExprParser<'l, 'a, 'v> {
                         )),
                     ))
                 } else {
-                    Err(self.err(span, ScriptErrorKind::UndefinedVariable { name: w.clone() }))
+                    Err(self.err(
+                        span,
+                        ScriptErrorKind::UndefinedVariable {
+                            name: w.clone(),
+                            suggestions: Vec::new(),
+                        },
+                    ))
                 }
             }
             Some(Tok::LParen) => {

@@ -225,7 +225,19 @@ impl<'v> Parser<'v> {
         start: usize,
     ) -> Result<Vec<super::ast::Arg>, ScriptError> {
         let lookup = |n: &str| self.vars.get(n).map(|v| v.value);
-        ExprParser::new(line, toks, start, &lookup).value_list()
+        ExprParser::new(line, toks, start, &lookup)
+            .value_list()
+            .map_err(|mut e| {
+                if let ScriptErrorKind::UndefinedVariable { name, suggestions } = &mut e.kind {
+                    *suggestions = self.close_variables(name);
+                }
+                e
+            })
+    }
+
+    /// Defined variables close to `name`, best first.
+    fn close_variables(&self, name: &str) -> Vec<String> {
+        closest(name, self.vars.keys().map(String::as_str))
     }
 
     /// `constant` turns read-only mode on; `constant false` (or off/no) turns it off.
@@ -281,7 +293,10 @@ impl<'v> Parser<'v> {
                 Value::Ident(n) => {
                     return Err(ScriptError::new(
                         a.span.clone(),
-                        ScriptErrorKind::UndefinedVariable { name: n.clone() },
+                        ScriptErrorKind::UndefinedVariable {
+                            name: n.clone(),
+                            suggestions: self.close_variables(n),
+                        },
                     ))
                 }
                 other => {
@@ -435,22 +450,24 @@ impl<'v> Parser<'v> {
                 };
                 format!("'{name}' is a {}: {place}", context_noun(o))
             });
-        let limit = (name.chars().count() / 3).max(2);
-        let mut scored: Vec<(usize, &str)> = self
-            .vocab
-            .names(ctx)
-            .into_iter()
-            .filter_map(|cand| osa_distance(name, cand, limit).map(|d| (d, cand)))
-            .collect();
-        scored.sort_unstable();
-        scored.dedup();
-        let suggestions = scored
-            .into_iter()
-            .take(MAX_SUGGESTIONS)
-            .map(|(_, s)| s.to_string())
-            .collect();
-        (suggestions, hint)
+        (closest(name, self.vocab.names(ctx).into_iter()), hint)
     }
+}
+
+/// Up to [`MAX_SUGGESTIONS`] candidates within edit distance max(2, len/3) of
+/// `name`, nearest first, ties in name order.
+fn closest<'c>(name: &str, candidates: impl Iterator<Item = &'c str>) -> Vec<String> {
+    let limit = (name.chars().count() / 3).max(2);
+    let mut scored: Vec<(usize, &str)> = candidates
+        .filter_map(|cand| osa_distance(name, cand, limit).map(|d| (d, cand)))
+        .collect();
+    scored.sort_unstable();
+    scored.dedup();
+    scored
+        .into_iter()
+        .take(MAX_SUGGESTIONS)
+        .map(|(_, s)| s.to_string())
+        .collect()
 }
 
 fn block_kind(word: &str) -> Option<BlockKind> {
