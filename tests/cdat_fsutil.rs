@@ -1,0 +1,76 @@
+//! Atomic dump writes and synced history appends.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use sphc::fsutil::{append_line_synced, temp_path, write_atomic, IoError};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sphc_fsutil_{}_{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn atomic_write_replaces_file_and_leaves_no_temp() {
+    let d = scratch("replace");
+    let f = d.join("s.01");
+    std::fs::write(&f, "old").unwrap();
+    write_atomic(&f, |w| w.write_all(b"new contents\n")).unwrap();
+    assert_eq!(std::fs::read_to_string(&f).unwrap(), "new contents\n");
+    assert!(!temp_path(&f).exists());
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn failed_write_keeps_old_file_and_removes_temp() {
+    let d = scratch("fail");
+    let f = d.join("s.02");
+    std::fs::write(&f, "good dump").unwrap();
+    let err = write_atomic(&f, |w| {
+        w.write_all(b"half a dump")?;
+        Err::<(), _>(std::io::Error::other("simulated failure"))
+    })
+    .unwrap_err();
+    assert!(matches!(err, IoError::Content { .. }));
+    assert!(err.to_string().contains("s.02"), "{err}");
+    assert_eq!(std::fs::read_to_string(&f).unwrap(), "good dump");
+    assert!(!temp_path(&f).exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn missing_folder_is_a_typed_error_naming_the_path() {
+    let d = scratch("missing");
+    let f = d.join("no_such_dir").join("s.00");
+    let err = write_atomic(&f, |w| w.write_all(b"x")).unwrap_err();
+    assert!(matches!(err, IoError::Create { .. }), "{err}");
+    assert!(err.to_string().contains("no_such_dir/s.00"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn temp_name_is_beside_the_target() {
+    let f = PathBuf::from("/data/run/s.07");
+    let t = temp_path(&f);
+    assert_eq!(t.parent(), f.parent());
+    assert_eq!(
+        t.file_name().unwrap().to_str().unwrap(),
+        format!("s.07.tmp.{}", std::process::id())
+    );
+}
+
+#[test]
+fn history_appends_lines_in_order() {
+    let d = scratch("hist");
+    let f = d.join("history");
+    append_line_synced(&f, "t e").unwrap();
+    append_line_synced(&f, "0 1.5\n").unwrap();
+    append_line_synced(&f, "1e-6 1.25").unwrap();
+    assert_eq!(std::fs::read_to_string(&f).unwrap(), "t e\n0 1.5\n1e-6 1.25\n");
+    let err = append_line_synced(&d.join("nope").join("history"), "x").unwrap_err();
+    assert!(matches!(err, IoError::Open { .. }), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
