@@ -3,3 +3,7 @@ pub mod eos;
 pub mod materials;
 pub mod particles;
 pub mod script;
+pub mod par;
+pub mod params;
+pub mod problem;
+pub mod setup;

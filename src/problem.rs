@@ -1,0 +1,832 @@
+//! The validated problem: the meaning of every statement of a deck.
+//!
+//! Manual §2.7 (symmetry, boundaries, per_offset), §3.2 (set_material,
+//! add_material), §3.3–3.4 (regions: material, eos and their options,
+//! set_jwl), §3.6 (eos_test, vary_density, vary_temp), §4 (decks: set_region
+//! blocks, then begin_region builds).
+//!
+//! [`build_problem`] turns a [`Deck`] into an immutable [`Problem`] or the
+//! first semantic error, with file:line:column. Nothing is clamped or
+//! ignored: every out-of-range value, duplicate, unknown name or missing
+//! requirement is an error. The one soft case, a region that is defined but
+//! never built, is a warning.
+//!
+//! Inside one `begin_region` body the settings (`origin`, `part_mult`, ...)
+//! apply to every `do_*` of that body, whatever their order (the §4 decks
+//! write `do_block 0.4` before `origin -0.4`); each setting may appear once.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use crate::eos::Eos;
+use crate::materials::{Material, MaterialTable, MAX_ADDED, MATERIAL_FIELDS};
+use crate::params::{
+    canonical, command_names, did_you_mean, Bound, Kind, ParamSpec, ParamValue, Params, RegionParams, GLOBAL_PARAMS,
+    REGION_PARAMS,
+};
+use crate::particles::Vec3;
+use crate::script::{Arg, Block, BlockKind, Context, Deck, Item, Span, Stmt, Value};
+
+pub use standin::{builtin, make_eos, EosOptions};
+
+/// TEMPORARY stand-ins for `materials::builtin`, `eos::EosOptions`,
+/// `eos::make_eos` and `eos::EOS_NAMES`, which another branch provides. The
+/// names are the same, so the merge replaces this module by
+/// `use crate::materials::builtin; use crate::eos::{make_eos, EosOptions, EOS_NAMES};`.
+pub mod standin {
+    use std::sync::Arc;
+
+    use crate::eos::{Eos, EosError, Phase, Thermo};
+    use crate::materials::{Material, MaterialTable};
+
+    /// EOS names of §3.3–3.4.
+    pub const EOS_NAMES: &[&str] =
+        &["pg", "linear", "usup", "grun", "won", "water", "moylan", "crush", "fabric", "granite", "berrea", "jwl"];
+
+    /// Region options handed to an EOS constructor.
+    #[derive(Debug, Clone, PartialEq, Default)]
+    pub struct EosOptions {
+        pub gamma: Option<f64>,
+        pub mu: Option<f64>,
+        pub gammap: Option<f64>,
+        pub pmin: Option<f64>,
+        pub pmin_liq: Option<f64>,
+        pub porosity: Option<f64>,
+        pub p_elastic: Option<f64>,
+        pub p_crush: Option<f64>,
+        pub cshape: Option<f64>,
+        pub jwl: Option<[f64; 5]>,
+        pub cv: Option<f64>,
+    }
+
+    /// Two of the 24 built-in materials (§3.2), enough for the setup tests.
+    pub fn builtin() -> MaterialTable {
+        let pg = Material { name: "pg".into(), number: 1, description: "Perfect Gas".into(), ..Default::default() };
+        let al = Material {
+            name: "al6061".into(),
+            number: 4,
+            description: "Aluminum 6061-T6".into(),
+            rho_0: 2.703,
+            cs_0: 5.24e5,
+            cv_0: 8.96e6,
+            tmelt: 855.0,
+            ..Default::default()
+        };
+        MaterialTable { materials: vec![pg, al], n_builtin: 2 }
+    }
+
+    const R_GAS: f64 = 8.317e7;
+
+    #[derive(Debug)]
+    struct PerfectGas {
+        gamma: f64,
+        r_mu: f64,
+    }
+
+    impl Eos for PerfectGas {
+        fn name(&self) -> &'static str {
+            "pg"
+        }
+        fn from_rho_t(&self, rho: f64, t: f64, _hist: f64) -> Result<Thermo, EosError> {
+            let p = self.r_mu * rho * t;
+            let e = self.r_mu * t / (self.gamma - 1.0);
+            let cs = (self.gamma * p / rho).sqrt();
+            Ok(Thermo { p, e, t, cs, phase: Phase::MolecGas, hist: 0.0 })
+        }
+        fn from_rho_e(&self, rho: f64, e: f64, _hist: f64) -> Thermo {
+            let t = (self.gamma - 1.0) * e / self.r_mu;
+            let p = self.r_mu * rho * t;
+            let cs = (self.gamma * p.max(0.0) / rho).sqrt().max(f64::MIN_POSITIVE);
+            Thermo { p, e, t, cs, phase: Phase::MolecGas, hist: 0.0 }
+        }
+    }
+
+    /// Only `pg` until the EOS branch lands.
+    pub fn make_eos(name: &str, _m: &Material, o: &EosOptions) -> Result<Arc<dyn Eos>, EosError> {
+        if name != "pg" {
+            return Err(EosError::Invalid { eos: "standin", msg: format!("eos `{name}` is not built yet") });
+        }
+        let (Some(gamma), Some(mu)) = (o.gamma, o.mu) else {
+            return Err(EosError::Invalid { eos: "pg", msg: "pg needs gamma and mu in the region".into() });
+        };
+        Ok(Arc::new(PerfectGas { gamma, r_mu: R_GAS / mu }))
+    }
+}
+
+/// A face of the box: axis and side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Face {
+    Xmin,
+    Xmax,
+    Ymin,
+    Ymax,
+    Zmin,
+    Zmax,
+}
+
+impl Face {
+    pub const NAMES: &'static [&'static str] = &["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"];
+    const ALL: [Face; 6] = [Face::Xmin, Face::Xmax, Face::Ymin, Face::Ymax, Face::Zmin, Face::Zmax];
+    pub fn axis(self) -> usize {
+        self as usize / 2
+    }
+    pub fn is_max(self) -> bool {
+        self as usize % 2 == 1
+    }
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+    fn parse(s: &str) -> Option<Face> {
+        Self::NAMES.iter().position(|n| *n == s).map(|i| Self::ALL[i])
+    }
+}
+
+/// Boundary types of §2.7.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BoundaryKind {
+    Reflect,
+    SoftReflect,
+    Fixed,
+    Glued,
+    Ambient,
+    Inflow,
+    Outflow,
+    Periodic,
+}
+
+impl BoundaryKind {
+    pub const NAMES: &'static [&'static str] =
+        &["reflect", "soft_reflect", "fixed", "glued", "ambient", "inflow", "outflow", "periodic"];
+    const ALL: [BoundaryKind; 8] = [
+        BoundaryKind::Reflect,
+        BoundaryKind::SoftReflect,
+        BoundaryKind::Fixed,
+        BoundaryKind::Glued,
+        BoundaryKind::Ambient,
+        BoundaryKind::Inflow,
+        BoundaryKind::Outflow,
+        BoundaryKind::Periodic,
+    ];
+    pub fn name(self) -> &'static str {
+        Self::NAMES[Self::ALL.iter().position(|k| *k == self).expect("listed")]
+    }
+    fn parse(s: &str) -> Option<BoundaryKind> {
+        Self::NAMES.iter().position(|n| *n == s).map(|i| Self::ALL[i])
+    }
+}
+
+/// `boundary FACE TYPE [POSITION]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundarySpec {
+    pub face: Face,
+    pub kind: BoundaryKind,
+    /// None: the edge of the setup (extreme particle coordinate ± half a spacing).
+    pub position: Option<f64>,
+    pub span: Span,
+}
+
+/// `set_units QUANTITY LABEL FACTOR`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitSpec {
+    pub quantity: String,
+    pub label: String,
+    pub factor: f64,
+}
+
+/// One region, resolved against the material table.
+#[derive(Debug, Clone)]
+pub struct Region {
+    pub name: String,
+    pub params: RegionParams,
+    /// Index into `Problem::materials`.
+    pub material: usize,
+    pub eos: Arc<dyn Eos>,
+    pub eos_opts: EosOptions,
+    /// Initial density, g/cc (density, else rho_0·(1 − porosity)).
+    pub density: f64,
+    /// Initial temperature, K.
+    pub temp: f64,
+    /// Initial velocity, cm/s.
+    pub velocity: Vec3,
+    /// Where its `set_region` stands.
+    pub span: Span,
+}
+
+/// Geometry of one `do_*` command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// Lengths per axis (components beyond the dimension are 0).
+    Block { len: Vec3 },
+    Sphere { r: f64 },
+    /// Axis along the last active axis.
+    Cylinder { r: f64, len: f64 },
+    Shell { r_in: f64, r_out: f64 },
+}
+
+/// Where a shape stands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placement {
+    /// Lower corner of a block, base centre of a cylinder, centre of a sphere or shell.
+    Origin(Vec3),
+    Center(Vec3),
+}
+
+/// One `do_*` of a `begin_region` body with the body's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Build {
+    pub region: usize,
+    pub shape: Shape,
+    pub placement: Placement,
+    pub offset: Vec3,
+    pub part_mult: f64,
+    pub spacing: Option<f64>,
+    pub n: Option<i64>,
+    pub perturb: Option<f64>,
+    pub seed: Option<i64>,
+    pub velocity: Option<Vec3>,
+    pub span: Span,
+}
+
+/// The whole validated problem.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    pub params: Params,
+    pub materials: MaterialTable,
+    pub regions: Vec<Region>,
+    pub builds: Vec<Build>,
+    pub symmetry: [bool; 3],
+    pub boundaries: Vec<BoundarySpec>,
+    pub per_offsets: Vec<(Face, f64)>,
+    pub units: Vec<UnitSpec>,
+    pub plot_vars: Vec<String>,
+    pub jwl: Option<[f64; 5]>,
+    pub print_eos_table: bool,
+    /// Where each parameter was set: `name` for globals, `region/NAME/param` for regions.
+    pub spans: BTreeMap<String, Span>,
+    pub warnings: Vec<ProblemWarning>,
+}
+
+/// A questionable but legal deck.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProblemWarning {
+    pub span: Span,
+    pub message: String,
+}
+
+impl std::fmt::Display for ProblemWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: warning: {}", self.span, self.message)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProblemErrorKind {
+    #[error("{0}")]
+    Param(#[from] crate::params::ParamError),
+    #[error("unknown {what} `{name}`{hint}")]
+    Unknown { what: &'static str, name: String, hint: String },
+    #[error("`{name}` is set twice (first at {first})")]
+    Duplicate { name: String, first: Span },
+    #[error("{what} \"{name}\" is defined twice (first at {first})")]
+    DuplicateBlock { what: &'static str, name: String, first: Span },
+    #[error("begin_region \"{name}\": no set_region defines this region{hint}")]
+    UndefinedRegion { name: String, hint: String },
+    #[error("region \"{region}\" needs `{what}`")]
+    Missing { region: String, what: String },
+    #[error("region \"{region}\": {msg}")]
+    Eos { region: String, msg: String },
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// A semantic error in a deck, at file:line:column.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{span}: {kind}")]
+pub struct ProblemError {
+    pub span: Span,
+    pub kind: ProblemErrorKind,
+}
+
+fn err<T>(span: &Span, kind: ProblemErrorKind) -> Result<T, ProblemError> {
+    Err(ProblemError { span: span.clone(), kind })
+}
+
+fn invalid<T>(span: &Span, msg: impl Into<String>) -> Result<T, ProblemError> {
+    err(span, ProblemErrorKind::Invalid(msg.into()))
+}
+
+/// Remembers where each name was first set in one scope.
+#[derive(Default)]
+struct Seen(BTreeMap<String, Span>);
+
+impl Seen {
+    fn first(&mut self, name: &str, span: &Span) -> Result<(), ProblemError> {
+        if let Some(first) = self.0.get(name) {
+            return err(span, ProblemErrorKind::Duplicate { name: name.into(), first: first.clone() });
+        }
+        self.0.insert(name.into(), span.clone());
+        Ok(())
+    }
+}
+
+fn word(stmt: &Stmt, i: usize, what: &str) -> Result<String, ProblemError> {
+    match stmt.args.get(i).map(|a| &a.value) {
+        Some(Value::Ident(s)) | Some(Value::Str(s)) => Ok(s.clone()),
+        Some(v) => invalid(&stmt.args[i].span, format!("`{}` expects {what}, got {v}", stmt.name)),
+        None => invalid(&stmt.span, format!("`{}` expects {what} as argument {}", stmt.name, i + 1)),
+    }
+}
+
+fn number(stmt: &Stmt, i: usize, what: &str) -> Result<f64, ProblemError> {
+    match stmt.args.get(i).map(|a| &a.value) {
+        Some(Value::Num(x)) => Ok(*x),
+        Some(v) => invalid(&stmt.args[i].span, format!("`{}` expects {what} (a number), got {v}", stmt.name)),
+        None => invalid(&stmt.span, format!("`{}` expects {what} as argument {}", stmt.name, i + 1)),
+    }
+}
+
+fn arg_count(stmt: &Stmt, min: usize, max: usize, syntax: &str) -> Result<(), ProblemError> {
+    let n = stmt.args.len();
+    if n < min || n > max {
+        return invalid(&stmt.span, format!("wrong number of arguments ({n}) for `{syntax}`"));
+    }
+    Ok(())
+}
+
+fn axis_of(stmt: &Stmt, dim: usize) -> Result<usize, ProblemError> {
+    let a = word(stmt, 0, "an axis x, y or z")?;
+    let ax = match a.as_str() {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => return invalid(&stmt.args[0].span, format!("`{}`: `{a}` is not an axis (x, y or z)", stmt.name)),
+    };
+    if ax >= dim {
+        return invalid(&stmt.args[0].span, format!("`{}` {a}: axis beyond dimension {dim}", stmt.name));
+    }
+    Ok(ax)
+}
+
+fn face_of(stmt: &Stmt, dim: usize) -> Result<Face, ProblemError> {
+    let s = word(stmt, 0, "a face")?;
+    let Some(f) = Face::parse(&s) else {
+        let hint = did_you_mean(&s, Face::NAMES);
+        return err(&stmt.args[0].span, ProblemErrorKind::Unknown { what: "face", name: s, hint });
+    };
+    if f.axis() >= dim {
+        return invalid(&stmt.args[0].span, format!("face {s} is beyond dimension {dim}"));
+    }
+    Ok(f)
+}
+
+/// Everything collected from the deck before regions are resolved.
+#[derive(Default)]
+struct Draft {
+    pr: Params,
+    seen: Seen,
+    spans: BTreeMap<String, Span>,
+    commands: Vec<Stmt>,
+    regions: Vec<(String, RegionParams, Span, BTreeMap<String, Span>)>,
+    blocks: Vec<Block>,
+}
+
+/// Validate a deck.
+pub fn build_problem(deck: &Deck) -> Result<Problem, ProblemError> {
+    let mut d = Draft::default();
+    let mut mats = builtin();
+    let mut mat_seen: BTreeMap<String, Span> = BTreeMap::new();
+    for item in &deck.items {
+        match item {
+            Item::Stmt(s) => top_stmt(&mut d, s)?,
+            Item::Block(b) => match b.kind {
+                BlockKind::SetRegion => region_block(&mut d, b)?,
+                BlockKind::SetMaterial | BlockKind::AddMaterial => material_block(&mut mats, &mut mat_seen, b)?,
+                BlockKind::BeginRegion => d.blocks.push(b.clone()),
+            },
+        }
+    }
+    finish(d, mats)
+}
+
+fn top_stmt(d: &mut Draft, s: &Stmt) -> Result<(), ProblemError> {
+    if GLOBAL_PARAMS.iter().any(|p| p.name == s.name) {
+        d.seen.first(&s.name, &s.span)?;
+        d.pr.set(s).map_err(|e| ProblemError { span: e.span_in(s), kind: e.into() })?;
+        d.spans.insert(s.name.clone(), s.span.clone());
+        Ok(())
+    } else if command_names(Context::TopLevel).any(|c| c == s.name) {
+        d.commands.push(s.clone());
+        Ok(())
+    } else {
+        let known = crate::script::Vocabulary::names(&crate::params::Vocab, Context::TopLevel);
+        err(&s.span, ProblemErrorKind::Unknown { what: "parameter", name: s.name.clone(), hint: did_you_mean(&s.name, &known) })
+    }
+}
+
+fn region_block(d: &mut Draft, b: &Block) -> Result<(), ProblemError> {
+    if let Some(first) = d.regions.iter().find(|r| r.0 == b.name) {
+        return err(&b.span, ProblemErrorKind::DuplicateBlock { what: "region", name: b.name.clone(), first: first.2.clone() });
+    }
+    let mut rp = RegionParams::default();
+    let mut seen = Seen::default();
+    let mut spans = BTreeMap::new();
+    for s in &b.body {
+        let name = canonical(&s.name);
+        seen.first(name, &s.span)?;
+        rp.set(s).map_err(|e| ProblemError { span: e.span_in(s), kind: e.into() })?;
+        spans.insert(name.to_string(), s.span.clone());
+    }
+    d.regions.push((b.name.clone(), rp, b.span.clone(), spans));
+    Ok(())
+}
+
+fn material_block(mats: &mut MaterialTable, seen_blocks: &mut BTreeMap<String, Span>, b: &Block) -> Result<(), ProblemError> {
+    let key = format!("{:?}/{}", b.kind, b.name);
+    if let Some(first) = seen_blocks.get(&key) {
+        return err(&b.span, ProblemErrorKind::DuplicateBlock { what: "material block", name: b.name.clone(), first: first.clone() });
+    }
+    seen_blocks.insert(key, b.span.clone());
+    let idx = match (b.kind, mats.find(&b.name)) {
+        (BlockKind::SetMaterial, Some(i)) => i,
+        (BlockKind::SetMaterial, None) => {
+            let names: Vec<&str> = mats.materials.iter().map(|m| m.name.as_str()).collect();
+            let hint = did_you_mean(&b.name, &names);
+            return err(&b.span, ProblemErrorKind::Unknown { what: "material", name: b.name.clone(), hint });
+        }
+        (_, Some(_)) => return invalid(&b.span, format!("add_material \"{}\": the material already exists (use set_material)", b.name)),
+        (_, None) => {
+            if mats.materials.len() - mats.n_builtin >= MAX_ADDED {
+                return invalid(&b.span, format!("add_material: at most {MAX_ADDED} materials may be added"));
+            }
+            let number = mats.materials.len() + 1;
+            mats.materials.push(Material { name: b.name.clone(), number, description: "added".into(), ..Default::default() });
+            mats.materials.len() - 1
+        }
+    };
+    let mut seen = Seen::default();
+    for s in &b.body {
+        seen.first(&s.name, &s.span)?;
+        if s.name == "description" {
+            mats.materials[idx].description = word(s, 0, "a string")?;
+            continue;
+        }
+        arg_count(s, 1, 1, &format!("{} VALUE", s.name))?;
+        let x = number(s, 0, "the value")?;
+        if !mats.materials[idx].set(&s.name, x) {
+            let names: Vec<&str> = MATERIAL_FIELDS.iter().map(|f| f.0).collect();
+            let hint = did_you_mean(&s.name, &names);
+            return err(&s.span, ProblemErrorKind::Unknown { what: "material constant", name: s.name.clone(), hint });
+        }
+    }
+    Ok(())
+}
+
+struct Cmds {
+    symmetry: [bool; 3],
+    boundaries: Vec<BoundarySpec>,
+    per_offsets: Vec<(Face, f64)>,
+    units: Vec<UnitSpec>,
+    plot_vars: Vec<String>,
+    jwl: Option<[f64; 5]>,
+    print_eos_table: bool,
+}
+
+fn commands(cmds: &[Stmt], dim: usize) -> Result<Cmds, ProblemError> {
+    let mut c = Cmds {
+        symmetry: [false; 3],
+        boundaries: Vec::new(),
+        per_offsets: Vec::new(),
+        units: Vec::new(),
+        plot_vars: Vec::new(),
+        jwl: None,
+        print_eos_table: false,
+    };
+    let mut seen = Seen::default();
+    for s in cmds {
+        match s.name.as_str() {
+            "symmetry" => {
+                arg_count(s, 1, 1, "symmetry x|y|z")?;
+                let ax = axis_of(s, dim)?;
+                seen.first(&format!("symmetry {}", ["x", "y", "z"][ax]), &s.span)?;
+                c.symmetry[ax] = true;
+            }
+            "boundary" => {
+                arg_count(s, 2, 3, "boundary FACE TYPE [POSITION]")?;
+                let face = face_of(s, dim)?;
+                seen.first(&format!("boundary {}", face.name()), &s.span)?;
+                let t = word(s, 1, "a boundary type")?;
+                let Some(kind) = BoundaryKind::parse(&t) else {
+                    let hint = did_you_mean(&t, BoundaryKind::NAMES);
+                    return err(&s.args[1].span, ProblemErrorKind::Unknown { what: "boundary type", name: t, hint });
+                };
+                let position = if s.args.len() == 3 { Some(number(s, 2, "the position")?) } else { None };
+                c.boundaries.push(BoundarySpec { face, kind, position, span: s.span.clone() });
+            }
+            "per_offset" => {
+                arg_count(s, 2, 2, "per_offset FACE VALUE")?;
+                let face = face_of(s, dim)?;
+                seen.first(&format!("per_offset {}", face.name()), &s.span)?;
+                c.per_offsets.push((face, number(s, 1, "the offset")?));
+            }
+            "set_jwl" => {
+                arg_count(s, 5, 5, "set_jwl w A B R1 R2")?;
+                seen.first("set_jwl", &s.span)?;
+                let mut k = [0.0; 5];
+                for (i, v) in k.iter_mut().enumerate() {
+                    *v = number(s, i, ["w", "A", "B", "R1", "R2"][i])?;
+                }
+                c.jwl = Some(k);
+            }
+            "print_eos_table" => {
+                arg_count(s, 0, 0, "print_eos_table")?;
+                c.print_eos_table = true;
+            }
+            "set_units" => {
+                arg_count(s, 3, 3, "set_units QUANTITY LABEL FACTOR")?;
+                let quantity = word(s, 0, "a quantity")?;
+                seen.first(&format!("set_units {quantity}"), &s.span)?;
+                let label = word(s, 1, "a label")?;
+                let factor = number(s, 2, "the factor")?;
+                if factor <= 0.0 || !factor.is_finite() {
+                    return invalid(&s.args[2].span, format!("set_units: factor {factor} must be > 0"));
+                }
+                c.units.push(UnitSpec { quantity, label, factor });
+            }
+            "plot_var" => {
+                arg_count(s, 1, 1, "plot_var NAME")?;
+                let v = word(s, 0, "a variable name")?;
+                seen.first(&format!("plot_var {v}"), &s.span)?;
+                c.plot_vars.push(v);
+            }
+            other => unreachable!("command `{other}` is in COMMANDS but has no meaning"),
+        }
+    }
+    if let Some(b) = c.boundaries.iter().find(|b| b.kind == BoundaryKind::Periodic) {
+        if !c.per_offsets.iter().any(|(f, _)| *f == b.face) {
+            return invalid(&b.span, format!("periodic boundary {} needs `per_offset {} VALUE`", b.face.name(), b.face.name()));
+        }
+    }
+    Ok(c)
+}
+
+fn check_params(pr: &Params, spans: &BTreeMap<String, Span>) -> Result<(), ProblemError> {
+    let at = |name: &str| spans.get(name).cloned().unwrap_or_else(Span::builtin);
+    if pr.cylindrical && pr.dimension == 3 {
+        return invalid(&at("cylindrical"), "cylindrical geometry needs dimension 1 or 2");
+    }
+    if pr.debug_part > 0 && pr.nparticles > 0 && pr.debug_part > pr.nparticles {
+        return invalid(&at("debug_part"), format!("debug_part {} exceeds nparticles {}", pr.debug_part, pr.nparticles));
+    }
+    Ok(())
+}
+
+fn resolve_region(
+    (name, rp, span, spans): &(String, RegionParams, Span, BTreeMap<String, Span>),
+    mats: &MaterialTable,
+    jwl: Option<[f64; 5]>,
+    pr: &Params,
+) -> Result<Region, ProblemError> {
+    let at = |p: &str| spans.get(p).cloned().unwrap_or_else(|| span.clone());
+    let missing = |what: &str| err(span, ProblemErrorKind::Missing { region: name.clone(), what: what.into() });
+    let Some(mat_name) = &rp.material else { return missing("material") };
+    let Some(eos_name) = &rp.eos else { return missing("eos") };
+    let Some(material) = mats.find(mat_name) else {
+        let names: Vec<&str> = mats.materials.iter().map(|m| m.name.as_str()).collect();
+        let hint = did_you_mean(mat_name, &names);
+        return err(&at("material"), ProblemErrorKind::Unknown { what: "material", name: mat_name.clone(), hint });
+    };
+    let m = mats.get(material);
+    let density = match (rp.density, rp.porosity) {
+        (Some(d), _) => d,
+        (None, Some(n)) if m.rho_0 > 0.0 => m.rho_0 * (1.0 - n),
+        (None, None) if m.rho_0 > 0.0 => m.rho_0,
+        _ => return missing(&format!("density (material {mat_name} has no rho_0)")),
+    };
+    if eos_name == "jwl" && jwl.is_none() {
+        return invalid(&at("eos"), format!("region \"{name}\": eos jwl needs `set_jwl w A B R1 R2`"));
+    }
+    if let Some(jc) = &rp.jc_params {
+        if jc.len() == 2 {
+            return invalid(&at("jc_params"), "jc_params takes n, or A B n (got 2 numbers)");
+        }
+    }
+    for (p, needs) in [("vary_density", rp.vary_density.is_some()), ("vary_temp", rp.vary_temp.is_some())] {
+        if needs && !pr.eos_test {
+            return invalid(&at(p), format!("`{p}` is only meaningful with eos_test (§3.6)"));
+        }
+    }
+    if rp.vary_temp.is_some() && pr.dimension < 2 {
+        return invalid(&at("vary_temp"), "vary_temp spreads along y: it needs dimension >= 2");
+    }
+    let eos_opts = EosOptions {
+        gamma: rp.gamma,
+        mu: rp.mu,
+        gammap: rp.gammap,
+        pmin: rp.pmin,
+        pmin_liq: rp.pmin_liq,
+        porosity: rp.porosity,
+        p_elastic: rp.p_elastic,
+        p_crush: rp.p_crush,
+        cshape: rp.cshape,
+        jwl: if eos_name == "jwl" { jwl } else { None },
+        cv: rp.cv,
+    };
+    let eos: Arc<dyn Eos> = Arc::from(
+        make_eos(eos_name, m, &eos_opts)
+            .map_err(|e| ProblemError { span: at("eos"), kind: ProblemErrorKind::Eos { region: name.clone(), msg: e.to_string() } })?,
+    );
+    Ok(Region {
+        name: name.clone(),
+        params: rp.clone(),
+        material,
+        eos,
+        eos_opts,
+        density,
+        temp: rp.temp.unwrap_or(300.0),
+        velocity: rp.velocity.unwrap_or_else(Vec3::zeros),
+        span: span.clone(),
+    })
+}
+
+/// The settings a `begin_region` body may hold, as parameter rows (for the
+/// shared type and range checks).
+static BUILD_SETTINGS: &[ParamSpec] = &[
+    bs("part_mult", Kind::Real, Some(Bound::Excl(0.0)), None),
+    bs("spacing", Kind::Real, Some(Bound::Excl(0.0)), None),
+    bs("n", Kind::Int, Some(Bound::Incl(1.0)), None),
+    bs("origin", Kind::Vec3, None, None),
+    bs("center", Kind::Vec3, None, None),
+    bs("offset", Kind::Vec3, None, None),
+    bs("perturb", Kind::Real, Some(Bound::Incl(0.0)), Some(Bound::Excl(0.5))),
+    bs("seed", Kind::Int, None, None),
+    bs("velocity", Kind::Vec3, None, None),
+];
+
+const fn bs(name: &'static str, kind: Kind, min: Option<Bound>, max: Option<Bound>) -> ParamSpec {
+    ParamSpec { name, kind, default: "", unit: "", min, max, section: "§4", doc: "" }
+}
+
+fn setting<T: ParamValue>(s: &Stmt) -> Result<T, ProblemError> {
+    let spec = BUILD_SETTINGS.iter().find(|p| p.name == s.name).expect("build setting");
+    T::parse(spec, &s.args).map_err(|e| ProblemError { span: e.span_in(s), kind: e.into() })
+}
+
+fn positive(s: &Stmt, a: &Arg, what: &str) -> Result<f64, ProblemError> {
+    match a.value {
+        Value::Num(x) if x > 0.0 && x.is_finite() => Ok(x),
+        Value::Num(x) => invalid(&a.span, format!("`{}`: {what} {x} must be > 0", s.name)),
+        ref v => invalid(&a.span, format!("`{}` expects {what} (a number), got {v}", s.name)),
+    }
+}
+
+fn shape_of(s: &Stmt, dim: usize) -> Result<Shape, ProblemError> {
+    match s.name.as_str() {
+        "do_block" => {
+            if s.args.len() < dim || s.args.len() > 3 {
+                return invalid(&s.span, format!("wrong number of arguments ({}) for `do_block LX [LY [LZ]]` in dimension {dim}", s.args.len()));
+            }
+            let mut len = Vec3::zeros();
+            for (i, a) in s.args.iter().enumerate() {
+                let x = positive(s, a, "length")?;
+                if i < dim {
+                    len[i] = x;
+                }
+            }
+            Ok(Shape::Block { len })
+        }
+        "do_sphere" => {
+            arg_count(s, 1, 1, "do_sphere R")?;
+            Ok(Shape::Sphere { r: positive(s, &s.args[0], "radius")? })
+        }
+        "do_cylinder" => {
+            arg_count(s, 2, 2, "do_cylinder R L")?;
+            if dim == 1 {
+                return invalid(&s.span, "do_cylinder needs dimension 2 or 3 (use do_block in 1D)");
+            }
+            Ok(Shape::Cylinder { r: positive(s, &s.args[0], "radius")?, len: positive(s, &s.args[1], "length")? })
+        }
+        "do_shell" => {
+            arg_count(s, 2, 2, "do_shell R_IN R_OUT")?;
+            let r_in = match s.args[0].value {
+                Value::Num(x) if x >= 0.0 => x,
+                _ => return invalid(&s.args[0].span, "do_shell: R_IN must be a number >= 0"),
+            };
+            let r_out = positive(s, &s.args[1], "outer radius")?;
+            if r_out <= r_in {
+                return invalid(&s.args[1].span, format!("do_shell: R_OUT {r_out} must exceed R_IN {r_in}"));
+            }
+            Ok(Shape::Shell { r_in, r_out })
+        }
+        _ => unreachable!("not a shape command"),
+    }
+}
+
+fn build_block(b: &Block, region: usize, dim: usize) -> Result<Vec<Build>, ProblemError> {
+    let mut seen = Seen::default();
+    let mut shapes = Vec::new();
+    let mut t = Build {
+        region,
+        shape: Shape::Sphere { r: 0.0 },
+        placement: Placement::Origin(Vec3::zeros()),
+        offset: Vec3::zeros(),
+        part_mult: 1.0,
+        spacing: None,
+        n: None,
+        perturb: None,
+        seed: None,
+        velocity: None,
+        span: b.span.clone(),
+    };
+    let mut origin_span: Option<Span> = None;
+    for s in &b.body {
+        if s.name.starts_with("do_") && command_names(Context::Build).any(|c| c == s.name) {
+            shapes.push((shape_of(s, dim)?, s.span.clone()));
+            continue;
+        }
+        seen.first(&s.name, &s.span)?;
+        match s.name.as_str() {
+            "part_mult" => t.part_mult = setting(s)?,
+            "spacing" => t.spacing = Some(setting(s)?),
+            "n" => t.n = Some(setting(s)?),
+            "origin" | "center" => {
+                if let Some(first) = &origin_span {
+                    return invalid(&s.span, format!("give origin or center, not both (the other is at {first})"));
+                }
+                origin_span = Some(s.span.clone());
+                let v: Vec3 = setting(s)?;
+                t.placement = if s.name == "origin" { Placement::Origin(v) } else { Placement::Center(v) };
+            }
+            "offset" => t.offset = setting(s)?,
+            "perturb" => t.perturb = Some(setting(s)?),
+            "seed" => t.seed = Some(setting(s)?),
+            "velocity" => t.velocity = Some(setting(s)?),
+            _ => {
+                let names: Vec<&str> = command_names(Context::Build).collect();
+                let hint = did_you_mean(&s.name, &names);
+                return err(&s.span, ProblemErrorKind::Unknown { what: "geometry command", name: s.name.clone(), hint });
+            }
+        }
+    }
+    if let (Some(_), Some(_)) = (t.spacing, t.n) {
+        return invalid(&b.span, format!("begin_region \"{}\": give spacing or n, not both", b.name));
+    }
+    if shapes.is_empty() {
+        return invalid(&b.span, format!("begin_region \"{}\" builds nothing (no do_block, do_sphere, do_cylinder or do_shell)", b.name));
+    }
+    Ok(shapes.into_iter().map(|(shape, span)| Build { shape, span, ..t.clone() }).collect())
+}
+
+fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
+    let mut pr = d.pr;
+    check_params(&pr, &d.spans)?;
+    if pr.quiet_start {
+        // §2.6: "Setting quiet_start turns off the quiet_start_solid flag".
+        pr.quiet_start_solid = false;
+    }
+    let dim = pr.dimension as usize;
+    let c = commands(&d.commands, dim)?;
+    let regions = d.regions.iter().map(|r| resolve_region(r, &mats, c.jwl, &pr)).collect::<Result<Vec<_>, _>>()?;
+    if let [_, second, ..] = &regions.iter().filter(|r| r.eos.name() == "jwl").collect::<Vec<_>>()[..] {
+        return invalid(&second.span, "only one region may use the jwl eos (§3.4)");
+    }
+    let mut spans = d.spans;
+    for (name, _, _, rs) in &d.regions {
+        for (p, s) in rs {
+            spans.insert(format!("region/{name}/{p}"), s.clone());
+        }
+    }
+    let mut builds = Vec::new();
+    for b in &d.blocks {
+        let Some(ri) = regions.iter().position(|r| r.name == b.name) else {
+            let names: Vec<&str> = regions.iter().map(|r| r.name.as_str()).collect();
+            return err(&b.span, ProblemErrorKind::UndefinedRegion { name: b.name.clone(), hint: did_you_mean(&b.name, &names) });
+        };
+        builds.extend(build_block(b, ri, dim)?);
+    }
+    let warnings = regions
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !builds.iter().any(|b| b.region == *i))
+        .map(|(_, r)| ProblemWarning { span: r.span.clone(), message: format!("region \"{}\" is never built", r.name) })
+        .collect();
+    Ok(Problem {
+        params: pr,
+        materials: mats,
+        regions,
+        builds,
+        symmetry: c.symmetry,
+        boundaries: c.boundaries,
+        per_offsets: c.per_offsets,
+        units: c.units,
+        plot_vars: c.plot_vars,
+        jwl: c.jwl,
+        print_eos_table: c.print_eos_table,
+        spans,
+        warnings,
+    })
+}
+
+/// The region parameter names, for messages.
+pub fn region_param_names() -> Vec<&'static str> {
+    REGION_PARAMS.iter().map(|s| s.name).collect()
+}
