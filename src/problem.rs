@@ -466,10 +466,6 @@ fn material_block(mats: &mut MaterialTable, seen_blocks: &mut BTreeMap<String, S
     let mut seen = Seen::default();
     for s in &b.body {
         seen.first(&s.name, &s.span)?;
-        if s.name == "description" {
-            mats.materials[idx].description = word(s, 0, "a string")?;
-            continue;
-        }
         arg_count(s, 1, 1, &format!("{} VALUE", s.name))?;
         let x = number(s, 0, "the value")?;
         if !mats.materials[idx].set(&s.name, x) {

@@ -1,0 +1,344 @@
+//! The setup: particles from the builds of a validated [`Problem`].
+//!
+//! Manual §1.4 ("a slight irregularity in the setup process": the seeded
+//! `perturb`), §2.7 (symmetry drops negative coordinates), §2.9
+//! (`nparticles` is the capacity), §3.6 (eos_test: density varies along x,
+//! temperature along y), §4 (`do_block`, `part_mult`).
+//!
+//! Lattices are cell-centred: an interval [a, a + L] gets n = round(L/s)
+//! particles at a + (k + ½)·L/n, so block edges are exact and the mass,
+//! density × Π_i (L_i/n_i), sums to density × volume. Round shapes keep the
+//! points of a lattice of spacing s, centred on the shape (no point on its
+//! symmetry planes), that lie inside; in 1D a sphere or shell is filled as
+//! exact segments. h = h_inp × the largest cell size.
+//!
+//! Automatic spacing (`dx = 0`): dx = (Σ_b V_b · part_mult_b^dim / nparticles)^(1/dim)
+//! over the builds that give neither `spacing` nor `n`, with V_b the volume
+//! kept after symmetry.
+
+use std::fmt;
+
+use crate::particles::{Particles, Vec3};
+use crate::problem::{Build, Placement, Problem, Shape};
+use crate::script::Span;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    #[error("the particle spacing is undetermined: set dx, or nparticles (the builds then fill it)")]
+    NoResolution,
+    #[error("the setup makes {made} particles, more than nparticles = {capacity}; raise nparticles or set dx")]
+    Capacity { made: usize, capacity: usize },
+    #[error("{span}: this build makes no particles (spacing {spacing} is too coarse or symmetry removes it)")]
+    Empty { span: Span, spacing: f64 },
+}
+
+/// Count and mass of one region.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegionSummary {
+    pub name: String,
+    pub count: usize,
+    pub mass: f64,
+}
+
+/// What the setup made, for the screen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetupSummary {
+    pub regions: Vec<RegionSummary>,
+    pub total_mass: f64,
+    pub h_min: f64,
+    pub h_max: f64,
+    pub capacity: usize,
+    pub dimension: usize,
+}
+
+impl SetupSummary {
+    pub fn count(&self) -> usize {
+        self.regions.iter().map(|r| r.count).sum()
+    }
+}
+
+impl fmt::Display for SetupSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "Setup: N={} (capacity {}), dimension {}", self.count(), self.capacity, self.dimension)?;
+        writeln!(f, "  reg  name                  particles        mass (g)")?;
+        for (i, r) in self.regions.iter().enumerate() {
+            writeln!(f, "  {:>3}  {:<20} {:>10}  {:>14.6e}", i + 1, r.name, r.count, r.mass)?;
+        }
+        writeln!(f, "  total mass TM={:.6e} g", self.total_mass)?;
+        write!(f, "  h range {:.6e} .. {:.6e} cm", self.h_min, self.h_max)
+    }
+}
+
+/// splitmix64 (Steele, Lea, Flood 2014): tiny, seedable, deterministic.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [-1, 1).
+    fn symmetric(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
+    }
+}
+
+/// A shape placed in space.
+#[derive(Debug, Clone, Copy)]
+enum Geom {
+    Box { lo: Vec3, hi: Vec3 },
+    Ball { c: Vec3, r_in: f64, r_out: f64 },
+    /// Radial centre `c` (its axis component unused), axis `ax` from `a0` to `a1`.
+    Cyl { c: Vec3, r: f64, ax: usize, a0: f64, a1: f64 },
+}
+
+fn geom(b: &Build, dim: usize) -> Geom {
+    let (at, centred) = match b.placement {
+        Placement::Origin(v) => (v + b.offset, false),
+        Placement::Center(v) => (v + b.offset, true),
+    };
+    match b.shape {
+        Shape::Block { len } => {
+            let lo = if centred { at - len / 2.0 } else { at };
+            let mut lo = lo;
+            for i in dim..3 {
+                lo[i] = 0.0;
+            }
+            Geom::Box { lo, hi: lo + len }
+        }
+        Shape::Sphere { r } => Geom::Ball { c: at, r_in: 0.0, r_out: r },
+        Shape::Shell { r_in, r_out } => Geom::Ball { c: at, r_in, r_out },
+        Shape::Cylinder { r, len } => {
+            let ax = dim - 1;
+            let a0 = if centred { at[ax] - len / 2.0 } else { at[ax] };
+            Geom::Cyl { c: at, r, ax, a0, a1: a0 + len }
+        }
+    }
+}
+
+impl Geom {
+    fn contains(&self, x: &Vec3, dim: usize) -> bool {
+        match *self {
+            Geom::Box { lo, hi } => (0..dim).all(|i| x[i] >= lo[i] && x[i] <= hi[i]),
+            Geom::Ball { c, r_in, r_out } => {
+                let r = (0..dim).map(|i| (x[i] - c[i]).powi(2)).sum::<f64>().sqrt();
+                r >= r_in && r <= r_out
+            }
+            Geom::Cyl { c, r, ax, a0, a1 } => {
+                let rr = (0..dim).filter(|&i| i != ax).map(|i| (x[i] - c[i]).powi(2)).sum::<f64>().sqrt();
+                rr <= r && x[ax] >= a0 && x[ax] <= a1
+            }
+        }
+    }
+
+    /// Extent along one axis.
+    fn range(&self, i: usize) -> (f64, f64) {
+        match *self {
+            Geom::Box { lo, hi } => (lo[i], hi[i]),
+            Geom::Ball { c, r_out, .. } => (c[i] - r_out, c[i] + r_out),
+            Geom::Cyl { c, r, ax, a0, a1 } => {
+                if i == ax {
+                    (a0, a1)
+                } else {
+                    (c[i] - r, c[i] + r)
+                }
+            }
+        }
+    }
+
+    /// Length of the shape along its first axis (what `n` counts).
+    fn first_extent(&self) -> f64 {
+        let (a, b) = self.range(0);
+        b - a
+    }
+
+    /// Volume (length, area) of the full shape.
+    fn volume(&self, dim: usize) -> f64 {
+        use std::f64::consts::PI;
+        let ball = |r: f64| match dim {
+            1 => 2.0 * r,
+            2 => PI * r * r,
+            _ => 4.0 / 3.0 * PI * r.powi(3),
+        };
+        match *self {
+            Geom::Box { lo, hi } => (0..dim).map(|i| hi[i] - lo[i]).product(),
+            Geom::Ball { r_in, r_out, .. } => ball(r_out) - ball(r_in),
+            Geom::Cyl { r, a0, a1, .. } => (a1 - a0) * if dim == 2 { 2.0 * r } else { PI * r * r },
+        }
+    }
+
+    /// Volume kept when the negative side of each symmetry axis is dropped
+    /// (exact for boxes, and for round shapes centred on the plane or clear of it).
+    fn kept_volume(&self, dim: usize, sym: &[bool; 3]) -> f64 {
+        let mut v = self.volume(dim);
+        for i in (0..dim).filter(|&i| sym[i]) {
+            let (a, b) = self.range(i);
+            v *= (b.max(0.0) - a.max(0.0)) / (b - a);
+        }
+        v
+    }
+}
+
+/// Cell-centred coordinates filling [a, b] with n = round((b − a)/s) ≥ 1 cells.
+fn exact_axis(a: f64, b: f64, s: f64) -> (Vec<f64>, f64) {
+    let n = ((b - a) / s).round().max(1.0) as usize;
+    let d = (b - a) / n as f64;
+    ((0..n).map(|k| a + (k as f64 + 0.5) * d).collect(), d)
+}
+
+/// Coordinates c + (k + ½)s covering [c − r, c + r] (none at c).
+fn centred_axis(c: f64, r: f64, s: f64) -> (Vec<f64>, f64) {
+    let k = (r / s).ceil() as i64;
+    ((-k..k).map(|j| c + (j as f64 + 0.5) * s).collect(), s)
+}
+
+/// Lattices (per-axis coordinates and cell sizes) whose points, filtered by
+/// `contains`, fill the shape.
+fn lattices(g: &Geom, dim: usize, s: f64) -> Vec<Vec<(Vec<f64>, f64)>> {
+    match *g {
+        Geom::Box { lo, hi } => vec![(0..dim).map(|i| exact_axis(lo[i], hi[i], s)).collect()],
+        Geom::Ball { c, r_in, r_out } if dim == 1 => vec![
+            vec![exact_axis(c.x - r_out, c.x - r_in, s)],
+            vec![exact_axis(c.x + r_in, c.x + r_out, s)],
+        ],
+        Geom::Ball { c, r_out, .. } => vec![(0..dim).map(|i| centred_axis(c[i], r_out, s)).collect()],
+        Geom::Cyl { c, r, ax, a0, a1 } => {
+            vec![(0..dim).map(|i| if i == ax { exact_axis(a0, a1, s) } else { centred_axis(c[i], r, s) }).collect()]
+        }
+    }
+}
+
+/// The lattice points of one build, in order (first axis fastest), with cell sizes.
+fn points(g: &Geom, dim: usize, s: f64) -> Vec<(Vec3, Vec3)> {
+    let mut out = Vec::new();
+    for axes in lattices(g, dim, s) {
+        let mut cell = Vec3::zeros();
+        for (i, (_, d)) in axes.iter().enumerate() {
+            cell[i] = *d;
+        }
+        let len = |i: usize| axes.get(i).map_or(1, |a| a.0.len());
+        for k in 0..len(2) {
+            for j in 0..len(1) {
+                for i in 0..len(0) {
+                    let mut x = Vec3::zeros();
+                    for (ax, idx) in [(0, i), (1, j), (2, k)] {
+                        if ax < dim {
+                            x[ax] = axes[ax].0[idx];
+                        }
+                    }
+                    if g.contains(&x, dim) {
+                        out.push((x, cell));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn base_dx(pr: &Problem, geoms: &[Geom]) -> Result<Option<f64>, SetupError> {
+    let p = &pr.params;
+    let needs: Vec<(&Build, &Geom)> = pr.builds.iter().zip(geoms).filter(|(b, _)| b.spacing.is_none() && b.n.is_none()).collect();
+    if needs.is_empty() {
+        return Ok(None);
+    }
+    if p.dx > 0.0 {
+        return Ok(Some(p.dx));
+    }
+    if p.nparticles <= 0 {
+        return Err(SetupError::NoResolution);
+    }
+    let dim = p.dimension as usize;
+    let total: f64 = needs.iter().map(|(b, g)| g.kept_volume(dim, &pr.symmetry) * b.part_mult.powi(dim as i32)).sum();
+    Ok(Some((total / p.nparticles as f64).powf(1.0 / dim as f64)))
+}
+
+/// Fill the particle store from the builds, in build order; pnum 1..N.
+pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupError> {
+    let p = &pr.params;
+    let dim = p.dimension as usize;
+    let geoms: Vec<Geom> = pr.builds.iter().map(|b| geom(b, dim)).collect();
+    let dx = base_dx(pr, &geoms)?;
+    let mut made: Vec<(Vec3, Vec3, f64, f64, f64, f64, u32, u32)> = Vec::new();
+    for (bi, (b, g)) in pr.builds.iter().zip(&geoms).enumerate() {
+        let s = match (b.spacing, b.n, dx) {
+            (Some(s), _, _) => s,
+            (None, Some(n), _) => g.first_extent() / n as f64,
+            (None, None, Some(dx)) => dx / b.part_mult,
+            (None, None, None) => unreachable!("base_dx covers builds without spacing"),
+        };
+        let reg = &pr.regions[b.region];
+        let seed = b.seed.unwrap_or(p.seed) as u64;
+        let mut rng = SplitMix64(seed ^ (bi as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+        // §3.6: eos_test sets the perturbation size to 0.
+        let amp = if p.eos_test { 0.0 } else { b.perturb.unwrap_or(p.perturb) };
+        let kept = |x: &Vec3| (0..dim).all(|i| !pr.symmetry[i] || x[i] >= 0.0);
+        let before = made.len();
+        let (x0, x1) = g.range(0);
+        let (y0, y1) = if dim > 1 { g.range(1) } else { (0.0, 1.0) };
+        for (x, cell) in points(g, dim, s) {
+            if !kept(&x) {
+                continue;
+            }
+            let lerp = |(lo, hi): (f64, f64), t: f64| lo + (hi - lo) * t;
+            let rho = match reg.params.vary_density {
+                Some(r) if p.eos_test => lerp(r, (x.x - x0) / (x1 - x0)),
+                _ => reg.density,
+            };
+            let temp = match reg.params.vary_temp {
+                Some(r) if p.eos_test => lerp(r, (x.y - y0) / (y1 - y0)),
+                _ => reg.temp,
+            };
+            let xp = perturbed(x, cell, amp, dim, &mut rng, |y| g.contains(y, dim) && kept(y));
+            let vol: f64 = (0..dim).map(|i| cell[i]).product();
+            let h = p.h_inp * (0..dim).map(|i| cell[i]).fold(0.0, f64::max);
+            let v = b.velocity.unwrap_or(reg.velocity);
+            made.push((xp, v, rho * vol, h, rho, temp, b.region as u32, reg.material as u32));
+        }
+        if made.len() == before {
+            return Err(SetupError::Empty { span: b.span.clone(), spacing: s });
+        }
+    }
+    let capacity = p.nparticles.max(0) as usize;
+    if capacity > 0 && made.len() > capacity {
+        return Err(SetupError::Capacity { made: made.len(), capacity });
+    }
+    let mut parts = Particles::with_capacity(capacity.max(made.len()));
+    let mut regions: Vec<RegionSummary> =
+        pr.regions.iter().map(|r| RegionSummary { name: r.name.clone(), count: 0, mass: 0.0 }).collect();
+    let (mut h_min, mut h_max) = (f64::INFINITY, 0.0f64);
+    for (x, v, m, h, rho, t, reg, mat) in made {
+        parts.push(x, v, m, h, rho, t, reg, mat);
+        regions[reg as usize].count += 1;
+        regions[reg as usize].mass += m;
+        h_min = h_min.min(h);
+        h_max = h_max.max(h);
+    }
+    if parts.is_empty() {
+        h_min = 0.0;
+    }
+    let summary = SetupSummary { total_mass: parts.total_mass(), regions, h_min, h_max, capacity, dimension: dim };
+    Ok((parts, summary))
+}
+
+/// Displace `x` uniformly within ±amp·cell per active axis; redraw (a few
+/// times, deterministically) if that leaves the build, else keep `x`.
+fn perturbed(x: Vec3, cell: Vec3, amp: f64, dim: usize, rng: &mut SplitMix64, inside: impl Fn(&Vec3) -> bool) -> Vec3 {
+    const TRIES: usize = 8;
+    if amp == 0.0 {
+        return x;
+    }
+    for _ in 0..TRIES {
+        let mut y = x;
+        for i in 0..dim {
+            y[i] += amp * cell[i] * rng.symmetric();
+        }
+        if inside(&y) {
+            return y;
+        }
+    }
+    x
+}
