@@ -826,3 +826,24 @@ fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
 pub fn region_param_names() -> Vec<&'static str> {
     REGION_PARAMS.iter().map(|s| s.name).collect()
 }
+
+/// A deck that failed to load: a syntax error or a semantic one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    #[error("{0}")]
+    Script(#[from] crate::script::ScriptError),
+    #[error("{0}")]
+    Problem(#[from] ProblemError),
+}
+
+/// Parse and validate a deck file (`inputs_dir`: where `read_file` also looks).
+pub fn load(path: &std::path::Path, inputs_dir: Option<&std::path::Path>) -> Result<Problem, LoadError> {
+    let deck = crate::script::parse_file(path, inputs_dir, &crate::params::Vocab)?;
+    Ok(build_problem(&deck)?)
+}
+
+/// Parse and validate deck text (`name` appears in messages).
+pub fn load_str(text: &str, name: &str, inputs_dir: Option<&std::path::Path>) -> Result<Problem, LoadError> {
+    let deck = crate::script::parse_str(text, name, None, inputs_dir, &crate::params::Vocab)?;
+    Ok(build_problem(&deck)?)
+}
