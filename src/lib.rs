@@ -1,20 +1,24 @@
 //! sphc: smooth particle hydrodynamics for hypervelocity impact, a Rust port of SPHC.
 pub mod boundary;
 pub mod cdat;
+pub mod cli;
+pub mod driver;
 pub mod dump;
 pub mod eos;
 pub mod fmt;
 pub mod fsutil;
 pub mod kernel;
 pub mod materials;
+pub mod modules;
 pub mod output;
+pub mod par;
+pub mod params;
 pub mod particles;
 pub mod physics;
+pub mod problem;
 pub mod script;
+pub mod setup;
 pub mod sim;
 pub mod stepper;
 pub mod timers;
 pub mod tree;
-pub mod cli;
-pub mod driver;
-pub mod modules;

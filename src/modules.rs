@@ -49,7 +49,8 @@ pub fn load_module_run(input: &Path, inputs_dir: Option<&Path>) -> Result<Proble
 /// stay ahead of the builds that use them); anything new is appended.
 pub fn merge(mut module: Deck, over: Deck) -> Deck {
     for item in over.items {
-        let same = |m: &Item| match (m, &item) {
+        let key = item.clone();
+        let same = |m: &Item| match (m, &key) {
             (Item::Stmt(a), Item::Stmt(b)) => a.name == b.name,
             (Item::Block(a), Item::Block(b)) => a.kind == b.kind && a.name == b.name,
             _ => false,

@@ -145,7 +145,14 @@ impl Output {
                 units.push("erg".into());
                 units.push("erg".into());
             }
-            let meta = self.meta(spec, st, "history");
+            let mut meta = vec![
+                ("code".to_string(), MetaValue::Str("sphc".into())),
+                ("code_version".to_string(), MetaValue::Str(env!("CARGO_PKG_VERSION").into())),
+                ("kind".to_string(), MetaValue::Str("history".into())),
+                ("dimension".to_string(), MetaValue::Int(spec.physics.dim as i64)),
+                ("unit_system".to_string(), MetaValue::Str("cgs".into())),
+            ];
+            meta.extend(self.meta(spec, st));
             fsutil::write_atomic(&path, |w| cdat::write_header(w, &meta, &cols, &units, None))?;
             self.history_started = true;
         }
@@ -173,16 +180,13 @@ impl Output {
         Ok(())
     }
 
-    /// Metadata common to every file of the run (the run state for restarts).
-    pub fn meta(&self, spec: &RunSpec, st: &RunState, kind: &str) -> Vec<(String, MetaValue)> {
+    /// The run state, written into every dump (the dump writer adds code,
+    /// version, kind and dimension).
+    pub fn meta(&self, spec: &RunSpec, st: &RunState) -> Vec<(String, MetaValue)> {
         let s = &st.stepper;
         vec![
-            ("code".into(), MetaValue::Str("sphc".into())),
-            ("code_version".into(), MetaValue::Str(env!("CARGO_PKG_VERSION").into())),
-            ("kind".into(), MetaValue::Str(kind.into())),
             ("problem_title".into(), MetaValue::Str(spec.problem_title.clone())),
             ("run_title".into(), MetaValue::Str(spec.run_title.clone())),
-            ("dimension".into(), MetaValue::Int(spec.physics.dim as i64)),
             ("time".into(), MetaValue::Num(st.time)),
             ("step".into(), MetaValue::Int(st.step as i64)),
             ("dt".into(), MetaValue::Num(s.dt)),
@@ -196,11 +200,7 @@ impl Output {
             ("e0".into(), MetaValue::Num(st.e0)),
             ("last_error".into(), MetaValue::Num(st.last_error)),
             ("last_cou_mult".into(), MetaValue::Num(st.last_cou_mult)),
-            ("units".into(), MetaValue::Str("cgs".into())),
         ]
-        .into_iter()
-        .filter(|(k, _)| k != "units")
-        .collect()
     }
 
     fn write_dump(&self, name: &str, p: &Particles, opts: &DumpOptions, meta: Vec<(String, MetaValue)>) -> Result<(), OutputError> {
@@ -214,7 +214,7 @@ impl Output {
     pub fn restart_dump(&self, spec: &RunSpec, p: &Particles, st: &RunState) -> Result<(), OutputError> {
         let name = dump::dump_name("s", st.n_restart as usize, self.three_digit);
         self.say(&format!("    ...writing restart file to {}...", self.path(&name).display()));
-        self.write_dump(&name, p, &self.dump_opts, self.meta(spec, st, "restart"))?;
+        self.write_dump(&name, p, &self.dump_opts, self.meta(spec, st))?;
         let par = format!("{name}.par");
         self.say(&format!("    ...writing param data to {}...done", self.path(&par).display()));
         let text = self.par_text.clone();
@@ -227,7 +227,7 @@ impl Output {
         let name = dump::dump_name("p", st.n_plot as usize, self.three_digit);
         self.say(&format!("    ...writing plot file to {}...done", self.path(&name).display()));
         let opts = DumpOptions { plot: true, ..self.dump_opts.clone() };
-        self.write_dump(&name, p, &opts, self.meta(spec, st, "plot"))
+        self.write_dump(&name, p, &opts, self.meta(spec, st))
     }
 
     /// status.txt (or status_final.txt): a short summary of the run.
