@@ -409,7 +409,7 @@ param_table! {
     av_beta: f64 = 1.0, Kind::Real, "", [NONNEG, None], "§1.3", "Quadratic artificial-viscosity coefficient (sphc default).";
     balsara: bool = false, Kind::Bool, "", [None, None], "§1.3", "Balsara shear switch on the artificial viscosity.";
     h_vary: bool = true, Kind::Bool, "", [None, None], "§1.3", "Let the smoothing length vary (used for vapour-state regions).";
-    h_inp: f64 = 1.2, Kind::Real, "", [POS, None], "§4.3", "Smoothing length in units of the particle spacing (sphc default).";
+    h_inp: f64 = 1.0, Kind::Real, "", [POS, None], "§1.2", "Smoothing length in units of the particle spacing (§1.2: the usual spacing equals h).";
     kernel: String = "analytic", Kind::Choice(KERNELS), "", [None, None], "§1.3", "Kernel evaluation: analytic cubic spline or a lookup table.";
     dx: f64 = 0.0, Kind::Real, "cm", [NONNEG, None], "§4", "Particle spacing at part_mult = 1; 0 = chosen so that the builds fill nparticles.";
     restart_dumps: i64 = 10, Kind::Int, "", [None, None], "§2.2", "Number of s.## dumps evenly spaced over max_time; <= 0 none.";

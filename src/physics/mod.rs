@@ -275,8 +275,8 @@ pub fn evaluate(
             rates.drho[i] = o.drho;
         }
         if cfg.h_vary && crate::eos::Phase::from_code(d.phase[i]).is_some_and(|p| p.is_vapor()) {
-            // h ∝ ρ^(-1/d): dh/dt = −(h/d) ∇·v = (h/(d ρ)) Σ m_j v_ij·∇W
-            rates.dh[i] = s.h[i] * o.drho / (dim * d.rho[i]);
+            // h ∝ ρ^(-1/d): dh/dt = −(h/(d ρ)) dρ/dt = (h/d) ∇·v, dρ/dt = Σ m_j v_ij·∇W
+            rates.dh[i] = -s.h[i] * o.drho / (dim * d.rho[i]);
         }
         d.visc.push(o.visc);
         d.rhodelv.push(-o.drho);
