@@ -265,3 +265,10 @@ fn hostile_inputs_give_errors_not_crashes() {
     let unknown = format!("{}\n", "x".repeat(100_000));
     assert!(parse_str(&unknown, "d", None, None, &TestVocab).is_err());
 }
+
+#[test]
+fn non_real_power_is_an_error() {
+    assert!(parse_str("a = (-8)^(1/3)\n", "p", None, None, &TestVocab).is_err());
+    let p = parse("a = (-8)^(1/3*3)\n");
+    assert_eq!(var(&p, "a"), -8.0, "integer powers of negatives are real");
+}
