@@ -143,6 +143,11 @@ proptest! {
     }
 
     #[test]
+    fn random_text_never_panics(text in "[ -~\t\n\u{201C}\u{201D}\u{e9}]{0,600}") {
+        let _ = parse_bytes_full(text.as_bytes(), "s.inp", None, Some(&inputs_dir()), &TestVocab);
+    }
+
+    #[test]
     fn mutated_decks_never_panic(which in any::<usize>(),
                                  muts in proptest::collection::vec(mutation(), 1..8)) {
         let decks = decks();
