@@ -43,9 +43,9 @@ pub const LEAF_SIZE: usize = 12;
 /// box is below f64 resolution, so deeper cuts separate nothing.
 pub const MAX_DEPTH: usize = 60;
 
-/// Query particles per parallel work item in [`neighbour_lists`]; fixed, so
-/// the work split never depends on the thread count.
-const QUERY_CHUNK: usize = 512;
+/// Leaves per parallel work item in [`neighbour_lists`]; fixed, so the work
+/// split never depends on the thread count.
+const LEAVES_PER_TASK: usize = 32;
 
 /// The pair rule of the module header; the single definition that the tree
 /// and the brute-force reference both use.
@@ -87,6 +87,25 @@ impl Node {
     }
 }
 
+impl Node {
+    /// Squared gap between two boxes (0 if they overlap).
+    #[inline]
+    fn box_dist2(&self, other: &Node) -> f64 {
+        let mut d2 = 0.0;
+        for a in 0..3 {
+            let d = if other.hi[a] < self.lo[a] {
+                self.lo[a] - other.hi[a]
+            } else if other.lo[a] > self.hi[a] {
+                other.lo[a] - self.hi[a]
+            } else {
+                0.0
+            };
+            d2 += d * d;
+        }
+        d2
+    }
+}
+
 /// A spatial tree over a set of particles; see the module header.
 #[derive(Debug, Clone)]
 pub struct Tree {
@@ -96,6 +115,8 @@ pub struct Tree {
     perm: Vec<u32>,
     /// (x, y, z, h) at each tree slot, packed for sequential leaf scans.
     packed: Vec<[f64; 4]>,
+    /// Leaf node ids in slot (Morton) order.
+    leaves: Vec<u32>,
 }
 
 impl Tree {
@@ -108,30 +129,40 @@ impl Tree {
         debug_assert!(pos.len() < u32::MAX as usize);
         let n = pos.len();
         let dim = dim.clamp(1, 3);
-        let mut perm: Vec<u32> = (0..n as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 1);
-        if n > 0 {
-            Builder {
-                pos,
-                h,
-                dim,
-                scratch: vec![0; n],
-                codes: vec![0; n],
-            }
-            .run(&mut perm, &mut nodes);
-        }
-        let packed = perm
+        let packed: Vec<[f64; 4]> = pos
             .iter()
-            .map(|&p| {
-                let x = &pos[p as usize];
-                [x[0], x[1], x[2], h[p as usize]]
-            })
+            .zip(h)
+            .map(|(x, &hh)| [x[0], x[1], x[2], hh])
             .collect();
+        let perm: Vec<u32> = (0..n as u32).collect();
+        if n == 0 {
+            return Tree {
+                dim,
+                nodes: Vec::new(),
+                perm,
+                packed,
+                leaves: Vec::new(),
+            };
+        }
+        let (nodes, perm, packed) = Builder {
+            dim,
+            scratch_packed: packed.clone(),
+            scratch_perm: perm.clone(),
+            codes: vec![0; n],
+            packed,
+            perm,
+        }
+        .run();
+        let mut leaves: Vec<u32> = (0..nodes.len() as u32)
+            .filter(|&id| nodes[id as usize].n_child == 0)
+            .collect();
+        leaves.sort_unstable_by_key(|&id| nodes[id as usize].start);
         Tree {
             dim,
             nodes,
             perm,
             packed,
+            leaves,
         }
     }
 
@@ -247,6 +278,17 @@ impl Tree {
     /// on every slot of each accepted leaf.
     #[inline]
     fn walk(&self, open: impl Fn(&Node) -> bool, mut leaf: impl FnMut(usize)) {
+        self.walk_leaves(open, |node| {
+            for slot in node.start as usize..node.end as usize {
+                leaf(slot);
+            }
+        });
+    }
+
+    /// Depth-first walk: descend into nodes `open` accepts and call `leaf`
+    /// on each accepted leaf node, in slot order.
+    #[inline]
+    fn walk_leaves<'a>(&'a self, open: impl Fn(&Node) -> bool, mut leaf: impl FnMut(&'a Node)) {
         if self.nodes.is_empty() {
             return;
         }
@@ -259,9 +301,7 @@ impl Tree {
                 continue;
             }
             if node.n_child == 0 {
-                for slot in node.start as usize..node.end as usize {
-                    leaf(slot);
-                }
+                leaf(node);
             } else {
                 // Reverse push so children pop in Morton order.
                 for c in (node.first_child..node.first_child + node.n_child).rev() {
@@ -269,6 +309,54 @@ impl Tree {
                     top += 1;
                 }
             }
+        }
+    }
+
+    /// Neighbour lists of the query particles (index < `n_query`) in leaf
+    /// `id`: one tree walk for the whole leaf collects the leaves within
+    /// reach of its box, then each particle scans those. Appends each list,
+    /// sorted, to `flat` and its (i, length) to `heads`.
+    fn leaf_lists(
+        &self,
+        id: u32,
+        n_query: usize,
+        support: f64,
+        heads: &mut Vec<(u32, u32)>,
+        flat: &mut Vec<u32>,
+    ) {
+        let leaf = &self.nodes[id as usize];
+        let half = 0.5 * support;
+        let mut near: Vec<&Node> = Vec::new();
+        self.walk_leaves(
+            |node| {
+                let reach = half * (leaf.hmax + node.hmax);
+                leaf.box_dist2(node) < reach * reach
+            },
+            |node| near.push(node),
+        );
+        for s in leaf.start as usize..leaf.end as usize {
+            let i = self.perm[s];
+            if i as usize >= n_query {
+                continue;
+            }
+            let [x, y, z, hi] = self.packed[s];
+            let (xa, xi) = ([x, y, z], Vec3::new(x, y, z));
+            let before = flat.len();
+            for node in &near {
+                let reach = half * (hi + node.hmax);
+                if node.dist2(&xa) >= reach * reach {
+                    continue;
+                }
+                for t in node.start as usize..node.end as usize {
+                    let [px, py, pz, hj] = self.packed[t];
+                    let j = self.perm[t];
+                    if j != i && interacts(&xi, &Vec3::new(px, py, pz), hi, hj, support) {
+                        flat.push(j);
+                    }
+                }
+            }
+            flat[before..].sort_unstable();
+            heads.push((i, (flat.len() - before) as u32));
         }
     }
 }
@@ -279,21 +367,25 @@ fn lex_less(a: (f64, usize), b: (f64, usize)) -> bool {
     a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
 }
 
-/// State of the iterative build.
-struct Builder<'a> {
-    pos: &'a [Vec3],
-    h: &'a [f64],
+/// State of the iterative build: the packed (x, h) and the permutation are
+/// sorted together, so every pass reads memory sequentially.
+struct Builder {
     dim: usize,
-    scratch: Vec<u32>,
+    packed: Vec<[f64; 4]>,
+    perm: Vec<u32>,
+    scratch_packed: Vec<[f64; 4]>,
+    scratch_perm: Vec<u32>,
     codes: Vec<u8>,
 }
 
-impl Builder<'_> {
+impl Builder {
     /// Build the tree: nodes are created when their parent is split, so
     /// siblings sit together; a work stack of (node, depth) replaces
     /// recursion.
-    fn run(mut self, perm: &mut [u32], nodes: &mut Vec<Node>) {
-        nodes.push(self.make_node(perm, 0, perm.len()));
+    fn run(mut self) -> (Vec<Node>, Vec<u32>, Vec<[f64; 4]>) {
+        let n = self.perm.len();
+        let mut nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 1);
+        nodes.push(self.make_node(0, n));
         let mut work = vec![(0usize, 0usize)];
         while let Some((id, depth)) = work.pop() {
             let (start, end) = (nodes[id].start as usize, nodes[id].end as usize);
@@ -301,23 +393,22 @@ impl Builder<'_> {
                 continue;
             }
             let (lo, hi) = (nodes[id].lo, nodes[id].hi);
-            let mid: [f64; 3] = std::array::from_fn(|a| 0.5 * (lo[a] + hi[a]));
             // Degenerate box: all particles coincide on the active axes.
             if (0..self.dim).all(|a| lo[a] == hi[a]) {
                 continue;
             }
-            let counts = self.partition(&mut perm[start..end], &mid);
+            let mid: [f64; 3] = std::array::from_fn(|a| 0.5 * (lo[a] + hi[a]));
+            let counts = self.partition(start, end, &mid);
             let first = nodes.len();
             let mut s = start;
             for &c in counts.iter().filter(|&&c| c > 0) {
-                let child = self.make_node(perm, s, s + c);
-                nodes.push(child);
+                nodes.push(self.make_node(s, s + c));
                 s += c;
             }
             let n_child = nodes.len() - first;
             if n_child == 1 {
-                // All in one child: the box shrinks, so keep the node and
-                // split it again rather than add an empty level.
+                // All in one child: its box is smaller, so split it again
+                // in place rather than add a level with one branch.
                 let only = nodes.pop().expect("one child was pushed");
                 nodes[id] = only;
                 work.push((id, depth + 1));
@@ -328,20 +419,20 @@ impl Builder<'_> {
             // Push in reverse so the first child is built first (locality).
             work.extend((first..nodes.len()).rev().map(|c| (c, depth + 1)));
         }
+        (nodes, self.perm, self.packed)
     }
 
-    /// A node over `perm[start..end]` with its tight box and max h.
-    fn make_node(&self, perm: &[u32], start: usize, end: usize) -> Node {
+    /// A node over slots `start..end` with its tight box and max h.
+    fn make_node(&self, start: usize, end: usize) -> Node {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         let mut hmax = f64::NEG_INFINITY;
-        for &p in &perm[start..end] {
-            let x = &self.pos[p as usize];
+        for p in &self.packed[start..end] {
             for a in 0..3 {
-                lo[a] = lo[a].min(x[a]);
-                hi[a] = hi[a].max(x[a]);
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
             }
-            hmax = hmax.max(self.h[p as usize]);
+            hmax = hmax.max(p[3]);
         }
         Node {
             lo,
@@ -354,16 +445,17 @@ impl Builder<'_> {
         }
     }
 
-    /// Stable counting sort of `range` into the 2^dim children around `mid`;
-    /// returns the child counts in Morton order.
-    fn partition(&mut self, range: &mut [u32], mid: &[f64; 3]) -> [usize; 8] {
+    /// Stable counting sort of slots `start..end` into the 2^dim children
+    /// around `mid`; returns the child counts in Morton order.
+    fn partition(&mut self, start: usize, end: usize, mid: &[f64; 3]) -> [usize; 8] {
         let mut counts = [0usize; 8];
-        let codes = &mut self.codes[..range.len()];
-        for (c, &p) in codes.iter_mut().zip(range.iter()) {
-            let x = &self.pos[p as usize];
+        let packed = &mut self.packed[start..end];
+        let perm = &mut self.perm[start..end];
+        let codes = &mut self.codes[start..end];
+        for (c, p) in codes.iter_mut().zip(packed.iter()) {
             let mut code = 0u8;
             for a in 0..self.dim {
-                code |= u8::from(x[a] >= mid[a]) << a;
+                code |= u8::from(p[a] >= mid[a]) << a;
             }
             *c = code;
             counts[code as usize] += 1;
@@ -372,12 +464,16 @@ impl Builder<'_> {
         for k in 1..8 {
             offset[k] = offset[k - 1] + counts[k - 1];
         }
-        let scratch = &mut self.scratch[..range.len()];
-        for (&c, &p) in codes.iter().zip(range.iter()) {
-            scratch[offset[c as usize]] = p;
-            offset[c as usize] += 1;
+        let sp = &mut self.scratch_packed[start..end];
+        let sq = &mut self.scratch_perm[start..end];
+        for (k, &c) in codes.iter().enumerate() {
+            let o = &mut offset[c as usize];
+            sp[*o] = packed[k];
+            sq[*o] = perm[k];
+            *o += 1;
         }
-        range.copy_from_slice(scratch);
+        packed.copy_from_slice(sp);
+        perm.copy_from_slice(sq);
         counts
     }
 }
@@ -434,8 +530,9 @@ impl NeighbourList {
 }
 
 /// Parallel (rayon) construction; identical output for any thread count.
-/// Work is cut into fixed chunks of query indices whose results are joined
-/// in index order.
+/// Work runs leaf by leaf in tree order, in fixed groups of
+/// [`LEAVES_PER_TASK`] leaves; each list is sorted and written to its place
+/// in the index-ordered CSR, so the result does not depend on scheduling.
 pub fn neighbour_lists(
     tree: &Tree,
     pos: &[Vec3],
@@ -445,22 +542,38 @@ pub fn neighbour_lists(
 ) -> NeighbourList {
     debug_assert!(n_query <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
-    let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n_query.div_ceil(QUERY_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let range = c * QUERY_CHUNK..((c + 1) * QUERY_CHUNK).min(n_query);
-            let mut counts = Vec::with_capacity(range.len());
+    debug_assert_eq!(h.len(), tree.len());
+    let groups: Vec<(Vec<(u32, u32)>, Vec<u32>)> = tree
+        .leaves
+        .par_chunks(LEAVES_PER_TASK)
+        .map(|ids| {
+            let mut heads = Vec::new();
             let mut flat = Vec::new();
-            for i in range {
-                let before = flat.len();
-                tree.for_each_neighbour(pos, h, i, support, |j| flat.push(j as u32));
-                flat[before..].sort_unstable();
-                counts.push((flat.len() - before) as u32);
+            for &id in ids {
+                tree.leaf_lists(id, n_query, support, &mut heads, &mut flat);
             }
-            (counts, flat)
+            (heads, flat)
         })
         .collect();
-    NeighbourList::from_chunks(chunks, n_query)
+    let mut start = vec![0u32; n_query + 1];
+    for (heads, _) in &groups {
+        for &(i, c) in heads {
+            start[i as usize + 1] = c;
+        }
+    }
+    for i in 0..n_query {
+        start[i + 1] += start[i];
+    }
+    let mut j = vec![0u32; start[n_query] as usize];
+    for (heads, flat) in &groups {
+        let mut off = 0;
+        for &(i, c) in heads {
+            let (c, dst) = (c as usize, start[i as usize] as usize);
+            j[dst..dst + c].copy_from_slice(&flat[off..off + c]);
+            off += c;
+        }
+    }
+    NeighbourList { start, j }
 }
 
 /// O(N²) reference with the same rule, for tests.
