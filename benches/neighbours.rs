@@ -3,7 +3,8 @@
 //! set for the manual's typical neighbour counts (§1.3: 4, 24, 64).
 //!
 //! `cargo bench --bench neighbours` runs N = 1e3 … 1e5; pass `--big` (after
-//! `--`) or set `SPHC_BENCH_BIG=1` to add N = 1e6.
+//! `--`) or set `SPHC_BENCH_BIG=1` to add N = 1e6; `SPHC_BENCH_DIM=3` runs
+//! one dimension only.
 
 use std::time::Instant;
 
@@ -33,6 +34,17 @@ fn h_for(n: usize, dim: usize, target: f64) -> f64 {
     0.5 * (target / (n as f64 * unit_ball)).powf(1.0 / dim as f64)
 }
 
+/// CPU seconds used so far by the whole process (all threads), from
+/// /proc/self/stat (utime + stime at 100 Hz), or None off Linux. The machine
+/// may be shared, so CPU time is the fairer measure next to wall time.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn main() {
     let big =
         std::env::args().any(|a| a == "--big") || std::env::var_os("SPHC_BENCH_BIG").is_some();
@@ -42,10 +54,19 @@ fn main() {
     }
     println!("threads: {}", rayon::current_num_threads());
     println!(
-        "{:>3} {:>9} {:>10} {:>10} {:>10} {:>12}",
-        "dim", "N", "build ms", "query ms", "nbrs/part", "ns/part"
+        "{:>3} {:>9} {:>10} {:>10} {:>10} {:>12} {:>12}",
+        "dim", "N", "build ms", "query ms", "nbrs/part", "wall ns/part", "cpu ns/part"
     );
-    for dim in 1..=3 {
+    let dims: Vec<usize> = match std::env::var("SPHC_BENCH_DIM") {
+        Ok(d) => d
+            .parse()
+            .ok()
+            .filter(|d| (1..=3).contains(d))
+            .into_iter()
+            .collect(),
+        Err(_) => vec![1, 2, 3],
+    };
+    for dim in dims {
         let target = [4.0, 24.0, 64.0][dim - 1];
         for &n in &sizes {
             let mut rng = Rng(n as u64 + dim as u64);
@@ -61,6 +82,7 @@ fn main() {
             let h0 = h_for(n, dim, target);
             let h: Vec<f64> = (0..n).map(|_| h0 * (0.9 + 0.2 * rng.unit())).collect();
 
+            let c0 = cpu_seconds();
             let t0 = Instant::now();
             let tree = Tree::build(&pos, &h, dim);
             let build = t0.elapsed();
@@ -68,14 +90,19 @@ fn main() {
             let lists = neighbour_lists(&tree, &pos, &h, n, SUPPORT);
             let query = t1.elapsed();
             let total = build + query;
+            let cpu = match (c0, cpu_seconds()) {
+                (Some(a), Some(b)) => format!("{:.0}", (b - a) * 1e9 / n as f64),
+                _ => "-".to_string(),
+            };
             println!(
-                "{:>3} {:>9} {:>10.2} {:>10.2} {:>10.1} {:>12.0}",
+                "{:>3} {:>9} {:>10.2} {:>10.2} {:>10.1} {:>12.0} {:>12}",
                 dim,
                 n,
                 build.as_secs_f64() * 1e3,
                 query.as_secs_f64() * 1e3,
                 lists.n_pairs() as f64 / n as f64,
-                total.as_secs_f64() * 1e9 / n as f64
+                total.as_secs_f64() * 1e9 / n as f64,
+                cpu
             );
         }
     }

@@ -208,8 +208,8 @@ impl TabulatedCubicSpline {
     /// Interval index and fraction within it, or None at or beyond q = 2.
     #[inline]
     fn locate(&self, q: f64) -> Option<(&[f64; 4], f64)> {
-        // `!(q < SUPPORT)` also routes NaN to zero.
-        if !(q < SUPPORT) {
+        debug_assert!(q >= 0.0 || q.is_nan(), "negative distance");
+        if q >= SUPPORT || q.is_nan() {
             return None;
         }
         let s = q * TABLE_PER_UNIT_Q as f64;

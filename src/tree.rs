@@ -6,7 +6,7 @@
 //! tight bounding box of its own particles into up to 2^d non-empty
 //! children, stored contiguously in Morton order, so clusters refine
 //! adaptively and tree order is spatially local. A node becomes a leaf when
-//! it holds at most [`LEAF_SIZE`] particles, when its box is degenerate (all
+//! it holds at most [`LEAF_SIZE`]`[d-1]` particles, when its box is degenerate (all
 //! particles coincident along every active axis) or at [`MAX_DEPTH`]; many
 //! coincident particles therefore end in one leaf and cannot recurse
 //! forever. The build is iterative and permutes indices; the tree keeps its
@@ -36,8 +36,11 @@ use rayon::prelude::*;
 
 use crate::particles::Vec3;
 
-/// Largest number of particles in a leaf (a cache-friendly bucket).
-pub const LEAF_SIZE: usize = 12;
+/// Largest number of particles in a leaf, by dimension (1D, 2D, 3D). A
+/// split into 2^d children leaves about LEAF_SIZE/2^(d-1) particles per
+/// leaf, so higher dimensions get larger limits; these values measured
+/// fastest in `benches/neighbours.rs`.
+pub const LEAF_SIZE: [usize; 3] = [12, 24, 48];
 
 /// Depth at which splitting stops whatever the leaf holds: 2^-60 of the root
 /// box is below f64 resolution, so deeper cuts separate nothing.
@@ -51,8 +54,14 @@ const LEAVES_PER_TASK: usize = 32;
 /// and the brute-force reference both use.
 #[inline]
 pub fn interacts(xi: &Vec3, xj: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
+    pair_within(xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2], hi, hj, support)
+}
+
+/// [`interacts`] on the separation components, for the packed hot loop.
+#[inline(always)]
+fn pair_within(dx: f64, dy: f64, dz: f64, hi: f64, hj: f64, support: f64) -> bool {
     let reach = 0.5 * support * (hi + hj);
-    (xi - xj).norm_squared() < reach * reach
+    dx * dx + dy * dy + dz * dz < reach * reach
 }
 
 /// One tree node: tight bounding box, max h, a range of the permutation and
@@ -73,11 +82,11 @@ impl Node {
     #[inline]
     fn dist2(&self, x: &[f64; 3]) -> f64 {
         let mut d2 = 0.0;
-        for a in 0..3 {
-            let d = if x[a] < self.lo[a] {
-                self.lo[a] - x[a]
-            } else if x[a] > self.hi[a] {
-                x[a] - self.hi[a]
+        for ((&x, &lo), &hi) in x.iter().zip(&self.lo).zip(&self.hi) {
+            let d = if x < lo {
+                lo - x
+            } else if x > hi {
+                x - hi
             } else {
                 0.0
             };
@@ -202,7 +211,7 @@ impl Tree {
             |slot| {
                 let [x, y, z, hj] = self.packed[slot];
                 let j = self.perm[slot] as usize;
-                if j != i && interacts(&xi, &Vec3::new(x, y, z), hi, hj, support) {
+                if j != i && pair_within(xi[0] - x, xi[1] - y, xi[2] - z, hi, hj, support) {
                     f(j);
                 }
             },
@@ -316,9 +325,10 @@ impl Tree {
     /// `id`: one tree walk for the whole leaf collects the leaves within
     /// reach of its box, then each particle scans those. Appends each list,
     /// sorted, to `flat` and its (i, length) to `heads`.
-    fn leaf_lists(
-        &self,
+    fn leaf_lists<'a>(
+        &'a self,
         id: u32,
+        near: &mut Vec<&'a Node>,
         n_query: usize,
         support: f64,
         heads: &mut Vec<(u32, u32)>,
@@ -326,7 +336,7 @@ impl Tree {
     ) {
         let leaf = &self.nodes[id as usize];
         let half = 0.5 * support;
-        let mut near: Vec<&Node> = Vec::new();
+        near.clear();
         self.walk_leaves(
             |node| {
                 let reach = half * (leaf.hmax + node.hmax);
@@ -340,17 +350,16 @@ impl Tree {
                 continue;
             }
             let [x, y, z, hi] = self.packed[s];
-            let (xa, xi) = ([x, y, z], Vec3::new(x, y, z));
+            let xa = [x, y, z];
             let before = flat.len();
-            for node in &near {
+            for node in near.iter() {
                 let reach = half * (hi + node.hmax);
                 if node.dist2(&xa) >= reach * reach {
                     continue;
                 }
-                for t in node.start as usize..node.end as usize {
-                    let [px, py, pz, hj] = self.packed[t];
-                    let j = self.perm[t];
-                    if j != i && interacts(&xi, &Vec3::new(px, py, pz), hi, hj, support) {
+                let range = node.start as usize..node.end as usize;
+                for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
+                    if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
                         flat.push(j);
                     }
                 }
@@ -384,12 +393,13 @@ impl Builder {
     /// recursion.
     fn run(mut self) -> (Vec<Node>, Vec<u32>, Vec<[f64; 4]>) {
         let n = self.perm.len();
-        let mut nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 1);
+        let leaf_size = LEAF_SIZE[self.dim - 1];
+        let mut nodes = Vec::with_capacity(2 * n / leaf_size + 1);
         nodes.push(self.make_node(0, n));
         let mut work = vec![(0usize, 0usize)];
         while let Some((id, depth)) = work.pop() {
             let (start, end) = (nodes[id].start as usize, nodes[id].end as usize);
-            if end - start <= LEAF_SIZE || depth >= MAX_DEPTH {
+            if end - start <= leaf_size || depth >= MAX_DEPTH {
                 continue;
             }
             let (lo, hi) = (nodes[id].lo, nodes[id].hi);
@@ -509,25 +519,10 @@ impl NeighbourList {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
-
-    /// Concatenate per-chunk (counts, flat lists) in chunk order.
-    fn from_chunks(chunks: Vec<(Vec<u32>, Vec<u32>)>, n_query: usize) -> Self {
-        let total: usize = chunks.iter().map(|(_, j)| j.len()).sum();
-        debug_assert!(total < u32::MAX as usize);
-        let mut start = Vec::with_capacity(n_query + 1);
-        let mut j = Vec::with_capacity(total);
-        start.push(0u32);
-        for (counts, flat) in chunks {
-            for c in counts {
-                let last = *start.last().expect("start is never empty");
-                start.push(last + c);
-            }
-            j.extend_from_slice(&flat);
-        }
-        debug_assert_eq!(start.len(), n_query + 1);
-        NeighbourList { start, j }
-    }
 }
+
+/// One work item's output: (i, list length) in visit order, and the lists.
+type TaskLists = (Vec<(u32, u32)>, Vec<u32>);
 
 /// Parallel (rayon) construction; identical output for any thread count.
 /// Work runs leaf by leaf in tree order, in fixed groups of
@@ -543,14 +538,15 @@ pub fn neighbour_lists(
     debug_assert!(n_query <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
     debug_assert_eq!(h.len(), tree.len());
-    let groups: Vec<(Vec<(u32, u32)>, Vec<u32>)> = tree
+    let groups: Vec<TaskLists> = tree
         .leaves
         .par_chunks(LEAVES_PER_TASK)
         .map(|ids| {
             let mut heads = Vec::new();
             let mut flat = Vec::new();
+            let mut near = Vec::new();
             for &id in ids {
-                tree.leaf_lists(id, n_query, support, &mut heads, &mut flat);
+                tree.leaf_lists(id, &mut near, n_query, support, &mut heads, &mut flat);
             }
             (heads, flat)
         })
@@ -579,16 +575,16 @@ pub fn neighbour_lists(
 /// O(N²) reference with the same rule, for tests.
 pub fn brute_force_lists(pos: &[Vec3], h: &[f64], n_query: usize, support: f64) -> NeighbourList {
     debug_assert!(n_query <= pos.len());
-    let mut counts = Vec::with_capacity(n_query);
-    let mut flat = Vec::new();
+    let mut start = Vec::with_capacity(n_query + 1);
+    let mut j = Vec::new();
+    start.push(0u32);
     for i in 0..n_query {
-        let before = flat.len();
-        for j in 0..pos.len() {
-            if j != i && interacts(&pos[i], &pos[j], h[i], h[j], support) {
-                flat.push(j as u32);
+        for k in 0..pos.len() {
+            if k != i && interacts(&pos[i], &pos[k], h[i], h[k], support) {
+                j.push(k as u32);
             }
         }
-        counts.push((flat.len() - before) as u32);
+        start.push(j.len() as u32);
     }
-    NeighbourList::from_chunks(vec![(counts, flat)], n_query)
+    NeighbourList { start, j }
 }

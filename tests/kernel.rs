@@ -21,6 +21,8 @@ const KNOT_EPS: f64 = 1e-9;
 const KNOT_TOL: f64 = 1e-8;
 /// The manual's exact kernel sums, up to summation rounding.
 const SUM_TOL: f64 = 1e-12;
+// The brief's requirement on the table: |W_tab − W| < 1e-6·W(0).
+const _: () = assert!(TABLE_W_REL_ERROR < 1e-6);
 
 /// Five-point Gauss–Legendre nodes and weights on [-1, 1].
 const GL5: [(f64, f64); 5] = [
@@ -87,7 +89,10 @@ fn table_integrates_to_one_within_its_error() {
         // |∫(W_tab − W)| ≤ bound · W(0) · volume of the support ball.
         let w0 = CubicSpline::new(dim).w(0.0, 1.0);
         let vol = [4.0, 4.0 * PI, 32.0 * PI / 3.0][dim - 1];
-        assert!((got - 1.0).abs() < TABLE_W_REL_ERROR * w0 * vol, "dim {dim}: {got}");
+        assert!(
+            (got - 1.0).abs() < TABLE_W_REL_ERROR * w0 * vol,
+            "dim {dim}: {got}"
+        );
     }
 }
 
@@ -200,7 +205,10 @@ fn equally_spaced_1d_linear_amplitude_sum_is_linear() {
         let sum = kernel_sum(&k, dx, x, |xj| a + b * xj);
         let exact = a + b * x;
         let scale = a.abs() + (b * 100.0 * dx).abs();
-        assert!((sum - exact).abs() < SUM_TOL * scale, "x {x}: {sum} vs {exact}");
+        assert!(
+            (sum - exact).abs() < SUM_TOL * scale,
+            "x {x}: {sum} vs {exact}"
+        );
     }
 }
 
@@ -235,7 +243,6 @@ fn table_error_is_within_its_stated_bound() {
             // The bound is tight (not a loose number that could hide a
             // coarser table): the measured error reaches half of it.
             assert!(ew > 0.5 * TABLE_W_REL_ERROR, "dim {dim}: W error {ew:e}");
-            assert!(TABLE_W_REL_ERROR < 1e-6);
         }
     }
 }

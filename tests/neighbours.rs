@@ -109,7 +109,10 @@ fn uniform_sets_match_brute_force() {
             let n_query = n;
             let (pos, h) = if n == 2 {
                 // Two particles certainly within reach.
-                (vec![Vec3::zeros(), Vec3::new(0.1, 0.0, 0.0)], vec![0.1, 0.2])
+                (
+                    vec![Vec3::zeros(), Vec3::new(0.1, 0.0, 0.0)],
+                    vec![0.1, 0.2],
+                )
             } else {
                 (pos, h)
             };
@@ -161,7 +164,9 @@ fn one_huge_h_reaches_everyone() {
         let tree = Tree::build(&pos, &h, dim);
         let l = neighbour_lists(&tree, &pos, &h, 1000, SUPPORT);
         assert_eq!(l.of(500).len(), 999);
-        assert!((0..1000).filter(|&i| i != 500).all(|i| l.of(i).contains(&500)));
+        assert!((0..1000)
+            .filter(|&i| i != 500)
+            .all(|i| l.of(i).contains(&500)));
     }
 }
 
