@@ -10,7 +10,14 @@
 //! particles coincident along every active axis) or at [`MAX_DEPTH`]; many
 //! coincident particles therefore end in one leaf and cannot recurse
 //! forever. The build is iterative and permutes indices; the tree keeps its
-//! own packed copy of (x, h) in tree order so leaf scans are sequential.
+//! own packed copy of (x, h) in tree order so leaf scans are sequential
+//! (the caller's arrays are never reordered).
+//!
+//! [`neighbour_lists`] works leaf by leaf: one walk per leaf, pruned with
+//! the leaf's box and max h, gathers the leaves within reach; each query
+//! particle of the leaf then tests those leaves' boxes and particles. Fixed
+//! groups of leaves run in parallel and each list is sorted by j, so the
+//! output does not depend on the thread count.
 //!
 //! # Pair rule
 //! Particles i and j (i ≠ j) interact when
@@ -24,8 +31,9 @@
 //! so j ∈ list(i) ⇔ i ∈ list(j), and the force loop evaluates the kernel
 //! with h̄_ij so both members of a pair agree and pair forces are
 //! antisymmetric. Each node stores its bounding box and the largest h in
-//! its subtree; a node is skipped when the distance from x_i to its box is
-//! already at least `0.5·support·(h_i + h_max)`. Rounding is monotone, so
+//! its subtree; a node is skipped when the distance from x_i (or from the
+//! querying leaf's box, with that leaf's max h) to its box is already at
+//! least `0.5·support·(h_i + h_max)`. Rounding is monotone, so
 //! this prune never drops a pair that [`interacts`] accepts: the tree gives
 //! exactly the brute-force lists.
 //!
@@ -312,7 +320,9 @@ impl Tree {
             if node.n_child == 0 {
                 leaf(node);
             } else {
-                // Reverse push so children pop in Morton order.
+                // Reverse push so children pop in Morton order. At most
+                // MAX_DEPTH + 1 levels each leave ≤ 7 pending, so it fits.
+                debug_assert!(top + node.n_child as usize <= stack.len());
                 for c in (node.first_child..node.first_child + node.n_child).rev() {
                     stack[top] = c;
                     top += 1;
@@ -557,6 +567,10 @@ pub fn neighbour_lists(
             start[i as usize + 1] = c;
         }
     }
+    debug_assert!(
+        groups.iter().map(|(_, f)| f.len()).sum::<usize>() <= u32::MAX as usize,
+        "more neighbour entries than a u32 CSR can index"
+    );
     for i in 0..n_query {
         start[i + 1] += start[i];
     }
