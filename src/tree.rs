@@ -6,11 +6,18 @@
 //! tight bounding box of its own particles into up to 2^d non-empty
 //! children, stored contiguously in Morton order, so clusters refine
 //! adaptively and tree order is spatially local. A node becomes a leaf when
-//! it holds at most [`LEAF_SIZE`] particles, when its box is degenerate (all
+//! it holds at most [`LEAF_SIZE`]`[d-1]` particles, when its box is degenerate (all
 //! particles coincident along every active axis) or at [`MAX_DEPTH`]; many
 //! coincident particles therefore end in one leaf and cannot recurse
 //! forever. The build is iterative and permutes indices; the tree keeps its
-//! own packed copy of (x, h) in tree order so leaf scans are sequential.
+//! own packed copy of (x, h) in tree order so leaf scans are sequential
+//! (the caller's arrays are never reordered).
+//!
+//! [`neighbour_lists`] works leaf by leaf: one walk per leaf, pruned with
+//! the leaf's box and max h, gathers the leaves within reach; each query
+//! particle of the leaf then tests those leaves' boxes and particles. Fixed
+//! groups of leaves run in parallel and each list is sorted by j, so the
+//! output does not depend on the thread count.
 //!
 //! # Pair rule
 //! Particles i and j (i ≠ j) interact when
@@ -24,8 +31,9 @@
 //! so j ∈ list(i) ⇔ i ∈ list(j), and the force loop evaluates the kernel
 //! with h̄_ij so both members of a pair agree and pair forces are
 //! antisymmetric. Each node stores its bounding box and the largest h in
-//! its subtree; a node is skipped when the distance from x_i to its box is
-//! already at least `0.5·support·(h_i + h_max)`. Rounding is monotone, so
+//! its subtree; a node is skipped when the distance from x_i (or from the
+//! querying leaf's box, with that leaf's max h) to its box is already at
+//! least `0.5·support·(h_i + h_max)`. Rounding is monotone, so
 //! this prune never drops a pair that [`interacts`] accepts: the tree gives
 //! exactly the brute-force lists.
 //!
@@ -36,23 +44,32 @@ use rayon::prelude::*;
 
 use crate::particles::Vec3;
 
-/// Largest number of particles in a leaf (a cache-friendly bucket).
-pub const LEAF_SIZE: usize = 12;
+/// Largest number of particles in a leaf, by dimension (1D, 2D, 3D). A
+/// split into 2^d children leaves about LEAF_SIZE/2^(d-1) particles per
+/// leaf, so higher dimensions get larger limits; these values measured
+/// fastest in `benches/neighbours.rs`.
+pub const LEAF_SIZE: [usize; 3] = [12, 24, 48];
 
 /// Depth at which splitting stops whatever the leaf holds: 2^-60 of the root
 /// box is below f64 resolution, so deeper cuts separate nothing.
 pub const MAX_DEPTH: usize = 60;
 
-/// Query particles per parallel work item in [`neighbour_lists`]; fixed, so
-/// the work split never depends on the thread count.
-const QUERY_CHUNK: usize = 512;
+/// Leaves per parallel work item in [`neighbour_lists`]; fixed, so the work
+/// split never depends on the thread count.
+const LEAVES_PER_TASK: usize = 32;
 
 /// The pair rule of the module header; the single definition that the tree
 /// and the brute-force reference both use.
 #[inline]
 pub fn interacts(xi: &Vec3, xj: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
+    pair_within(xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2], hi, hj, support)
+}
+
+/// [`interacts`] on the separation components, for the packed hot loop.
+#[inline(always)]
+fn pair_within(dx: f64, dy: f64, dz: f64, hi: f64, hj: f64, support: f64) -> bool {
     let reach = 0.5 * support * (hi + hj);
-    (xi - xj).norm_squared() < reach * reach
+    dx * dx + dy * dy + dz * dz < reach * reach
 }
 
 /// One tree node: tight bounding box, max h, a range of the permutation and
@@ -73,11 +90,30 @@ impl Node {
     #[inline]
     fn dist2(&self, x: &[f64; 3]) -> f64 {
         let mut d2 = 0.0;
+        for ((&x, &lo), &hi) in x.iter().zip(&self.lo).zip(&self.hi) {
+            let d = if x < lo {
+                lo - x
+            } else if x > hi {
+                x - hi
+            } else {
+                0.0
+            };
+            d2 += d * d;
+        }
+        d2
+    }
+}
+
+impl Node {
+    /// Squared gap between two boxes (0 if they overlap).
+    #[inline]
+    fn box_dist2(&self, other: &Node) -> f64 {
+        let mut d2 = 0.0;
         for a in 0..3 {
-            let d = if x[a] < self.lo[a] {
-                self.lo[a] - x[a]
-            } else if x[a] > self.hi[a] {
-                x[a] - self.hi[a]
+            let d = if other.hi[a] < self.lo[a] {
+                self.lo[a] - other.hi[a]
+            } else if other.lo[a] > self.hi[a] {
+                other.lo[a] - self.hi[a]
             } else {
                 0.0
             };
@@ -96,6 +132,8 @@ pub struct Tree {
     perm: Vec<u32>,
     /// (x, y, z, h) at each tree slot, packed for sequential leaf scans.
     packed: Vec<[f64; 4]>,
+    /// Leaf node ids in slot (Morton) order.
+    leaves: Vec<u32>,
 }
 
 impl Tree {
@@ -108,30 +146,40 @@ impl Tree {
         debug_assert!(pos.len() < u32::MAX as usize);
         let n = pos.len();
         let dim = dim.clamp(1, 3);
-        let mut perm: Vec<u32> = (0..n as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 1);
-        if n > 0 {
-            Builder {
-                pos,
-                h,
-                dim,
-                scratch: vec![0; n],
-                codes: vec![0; n],
-            }
-            .run(&mut perm, &mut nodes);
-        }
-        let packed = perm
+        let packed: Vec<[f64; 4]> = pos
             .iter()
-            .map(|&p| {
-                let x = &pos[p as usize];
-                [x[0], x[1], x[2], h[p as usize]]
-            })
+            .zip(h)
+            .map(|(x, &hh)| [x[0], x[1], x[2], hh])
             .collect();
+        let perm: Vec<u32> = (0..n as u32).collect();
+        if n == 0 {
+            return Tree {
+                dim,
+                nodes: Vec::new(),
+                perm,
+                packed,
+                leaves: Vec::new(),
+            };
+        }
+        let (nodes, perm, packed) = Builder {
+            dim,
+            scratch_packed: packed.clone(),
+            scratch_perm: perm.clone(),
+            codes: vec![0; n],
+            packed,
+            perm,
+        }
+        .run();
+        let mut leaves: Vec<u32> = (0..nodes.len() as u32)
+            .filter(|&id| nodes[id as usize].n_child == 0)
+            .collect();
+        leaves.sort_unstable_by_key(|&id| nodes[id as usize].start);
         Tree {
             dim,
             nodes,
             perm,
             packed,
+            leaves,
         }
     }
 
@@ -171,7 +219,7 @@ impl Tree {
             |slot| {
                 let [x, y, z, hj] = self.packed[slot];
                 let j = self.perm[slot] as usize;
-                if j != i && interacts(&xi, &Vec3::new(x, y, z), hi, hj, support) {
+                if j != i && pair_within(xi[0] - x, xi[1] - y, xi[2] - z, hi, hj, support) {
                     f(j);
                 }
             },
@@ -247,6 +295,17 @@ impl Tree {
     /// on every slot of each accepted leaf.
     #[inline]
     fn walk(&self, open: impl Fn(&Node) -> bool, mut leaf: impl FnMut(usize)) {
+        self.walk_leaves(open, |node| {
+            for slot in node.start as usize..node.end as usize {
+                leaf(slot);
+            }
+        });
+    }
+
+    /// Depth-first walk: descend into nodes `open` accepts and call `leaf`
+    /// on each accepted leaf node, in slot order.
+    #[inline]
+    fn walk_leaves<'a>(&'a self, open: impl Fn(&Node) -> bool, mut leaf: impl FnMut(&'a Node)) {
         if self.nodes.is_empty() {
             return;
         }
@@ -259,16 +318,64 @@ impl Tree {
                 continue;
             }
             if node.n_child == 0 {
-                for slot in node.start as usize..node.end as usize {
-                    leaf(slot);
-                }
+                leaf(node);
             } else {
-                // Reverse push so children pop in Morton order.
+                // Reverse push so children pop in Morton order. At most
+                // MAX_DEPTH + 1 levels each leave ≤ 7 pending, so it fits.
+                debug_assert!(top + node.n_child as usize <= stack.len());
                 for c in (node.first_child..node.first_child + node.n_child).rev() {
                     stack[top] = c;
                     top += 1;
                 }
             }
+        }
+    }
+
+    /// Neighbour lists of the query particles (index < `n_query`) in leaf
+    /// `id`: one tree walk for the whole leaf collects the leaves within
+    /// reach of its box, then each particle scans those. Appends each list,
+    /// sorted, to `flat` and its (i, length) to `heads`.
+    fn leaf_lists<'a>(
+        &'a self,
+        id: u32,
+        near: &mut Vec<&'a Node>,
+        n_query: usize,
+        support: f64,
+        heads: &mut Vec<(u32, u32)>,
+        flat: &mut Vec<u32>,
+    ) {
+        let leaf = &self.nodes[id as usize];
+        let half = 0.5 * support;
+        near.clear();
+        self.walk_leaves(
+            |node| {
+                let reach = half * (leaf.hmax + node.hmax);
+                leaf.box_dist2(node) < reach * reach
+            },
+            |node| near.push(node),
+        );
+        for s in leaf.start as usize..leaf.end as usize {
+            let i = self.perm[s];
+            if i as usize >= n_query {
+                continue;
+            }
+            let [x, y, z, hi] = self.packed[s];
+            let xa = [x, y, z];
+            let before = flat.len();
+            for node in near.iter() {
+                let reach = half * (hi + node.hmax);
+                if node.dist2(&xa) >= reach * reach {
+                    continue;
+                }
+                let range = node.start as usize..node.end as usize;
+                for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
+                    if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
+                        flat.push(j);
+                    }
+                }
+            }
+            flat[before..].sort_unstable();
+            heads.push((i, (flat.len() - before) as u32));
         }
     }
 }
@@ -279,45 +386,49 @@ fn lex_less(a: (f64, usize), b: (f64, usize)) -> bool {
     a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
 }
 
-/// State of the iterative build.
-struct Builder<'a> {
-    pos: &'a [Vec3],
-    h: &'a [f64],
+/// State of the iterative build: the packed (x, h) and the permutation are
+/// sorted together, so every pass reads memory sequentially.
+struct Builder {
     dim: usize,
-    scratch: Vec<u32>,
+    packed: Vec<[f64; 4]>,
+    perm: Vec<u32>,
+    scratch_packed: Vec<[f64; 4]>,
+    scratch_perm: Vec<u32>,
     codes: Vec<u8>,
 }
 
-impl Builder<'_> {
+impl Builder {
     /// Build the tree: nodes are created when their parent is split, so
     /// siblings sit together; a work stack of (node, depth) replaces
     /// recursion.
-    fn run(mut self, perm: &mut [u32], nodes: &mut Vec<Node>) {
-        nodes.push(self.make_node(perm, 0, perm.len()));
+    fn run(mut self) -> (Vec<Node>, Vec<u32>, Vec<[f64; 4]>) {
+        let n = self.perm.len();
+        let leaf_size = LEAF_SIZE[self.dim - 1];
+        let mut nodes = Vec::with_capacity(2 * n / leaf_size + 1);
+        nodes.push(self.make_node(0, n));
         let mut work = vec![(0usize, 0usize)];
         while let Some((id, depth)) = work.pop() {
             let (start, end) = (nodes[id].start as usize, nodes[id].end as usize);
-            if end - start <= LEAF_SIZE || depth >= MAX_DEPTH {
+            if end - start <= leaf_size || depth >= MAX_DEPTH {
                 continue;
             }
             let (lo, hi) = (nodes[id].lo, nodes[id].hi);
-            let mid: [f64; 3] = std::array::from_fn(|a| 0.5 * (lo[a] + hi[a]));
             // Degenerate box: all particles coincide on the active axes.
             if (0..self.dim).all(|a| lo[a] == hi[a]) {
                 continue;
             }
-            let counts = self.partition(&mut perm[start..end], &mid);
+            let mid: [f64; 3] = std::array::from_fn(|a| 0.5 * (lo[a] + hi[a]));
+            let counts = self.partition(start, end, &mid);
             let first = nodes.len();
             let mut s = start;
             for &c in counts.iter().filter(|&&c| c > 0) {
-                let child = self.make_node(perm, s, s + c);
-                nodes.push(child);
+                nodes.push(self.make_node(s, s + c));
                 s += c;
             }
             let n_child = nodes.len() - first;
             if n_child == 1 {
-                // All in one child: the box shrinks, so keep the node and
-                // split it again rather than add an empty level.
+                // All in one child: its box is smaller, so split it again
+                // in place rather than add a level with one branch.
                 let only = nodes.pop().expect("one child was pushed");
                 nodes[id] = only;
                 work.push((id, depth + 1));
@@ -328,20 +439,20 @@ impl Builder<'_> {
             // Push in reverse so the first child is built first (locality).
             work.extend((first..nodes.len()).rev().map(|c| (c, depth + 1)));
         }
+        (nodes, self.perm, self.packed)
     }
 
-    /// A node over `perm[start..end]` with its tight box and max h.
-    fn make_node(&self, perm: &[u32], start: usize, end: usize) -> Node {
+    /// A node over slots `start..end` with its tight box and max h.
+    fn make_node(&self, start: usize, end: usize) -> Node {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         let mut hmax = f64::NEG_INFINITY;
-        for &p in &perm[start..end] {
-            let x = &self.pos[p as usize];
+        for p in &self.packed[start..end] {
             for a in 0..3 {
-                lo[a] = lo[a].min(x[a]);
-                hi[a] = hi[a].max(x[a]);
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
             }
-            hmax = hmax.max(self.h[p as usize]);
+            hmax = hmax.max(p[3]);
         }
         Node {
             lo,
@@ -354,16 +465,17 @@ impl Builder<'_> {
         }
     }
 
-    /// Stable counting sort of `range` into the 2^dim children around `mid`;
-    /// returns the child counts in Morton order.
-    fn partition(&mut self, range: &mut [u32], mid: &[f64; 3]) -> [usize; 8] {
+    /// Stable counting sort of slots `start..end` into the 2^dim children
+    /// around `mid`; returns the child counts in Morton order.
+    fn partition(&mut self, start: usize, end: usize, mid: &[f64; 3]) -> [usize; 8] {
         let mut counts = [0usize; 8];
-        let codes = &mut self.codes[..range.len()];
-        for (c, &p) in codes.iter_mut().zip(range.iter()) {
-            let x = &self.pos[p as usize];
+        let packed = &mut self.packed[start..end];
+        let perm = &mut self.perm[start..end];
+        let codes = &mut self.codes[start..end];
+        for (c, p) in codes.iter_mut().zip(packed.iter()) {
             let mut code = 0u8;
             for a in 0..self.dim {
-                code |= u8::from(x[a] >= mid[a]) << a;
+                code |= u8::from(p[a] >= mid[a]) << a;
             }
             *c = code;
             counts[code as usize] += 1;
@@ -372,12 +484,16 @@ impl Builder<'_> {
         for k in 1..8 {
             offset[k] = offset[k - 1] + counts[k - 1];
         }
-        let scratch = &mut self.scratch[..range.len()];
-        for (&c, &p) in codes.iter().zip(range.iter()) {
-            scratch[offset[c as usize]] = p;
-            offset[c as usize] += 1;
+        let sp = &mut self.scratch_packed[start..end];
+        let sq = &mut self.scratch_perm[start..end];
+        for (k, &c) in codes.iter().enumerate() {
+            let o = &mut offset[c as usize];
+            sp[*o] = packed[k];
+            sq[*o] = perm[k];
+            *o += 1;
         }
-        range.copy_from_slice(scratch);
+        packed.copy_from_slice(sp);
+        perm.copy_from_slice(sq);
         counts
     }
 }
@@ -413,29 +529,15 @@ impl NeighbourList {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
-
-    /// Concatenate per-chunk (counts, flat lists) in chunk order.
-    fn from_chunks(chunks: Vec<(Vec<u32>, Vec<u32>)>, n_query: usize) -> Self {
-        let total: usize = chunks.iter().map(|(_, j)| j.len()).sum();
-        debug_assert!(total < u32::MAX as usize);
-        let mut start = Vec::with_capacity(n_query + 1);
-        let mut j = Vec::with_capacity(total);
-        start.push(0u32);
-        for (counts, flat) in chunks {
-            for c in counts {
-                let last = *start.last().expect("start is never empty");
-                start.push(last + c);
-            }
-            j.extend_from_slice(&flat);
-        }
-        debug_assert_eq!(start.len(), n_query + 1);
-        NeighbourList { start, j }
-    }
 }
 
+/// One work item's output: (i, list length) in visit order, and the lists.
+type TaskLists = (Vec<(u32, u32)>, Vec<u32>);
+
 /// Parallel (rayon) construction; identical output for any thread count.
-/// Work is cut into fixed chunks of query indices whose results are joined
-/// in index order.
+/// Work runs leaf by leaf in tree order, in fixed groups of
+/// [`LEAVES_PER_TASK`] leaves; each list is sorted and written to its place
+/// in the index-ordered CSR, so the result does not depend on scheduling.
 pub fn neighbour_lists(
     tree: &Tree,
     pos: &[Vec3],
@@ -445,37 +547,58 @@ pub fn neighbour_lists(
 ) -> NeighbourList {
     debug_assert!(n_query <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
-    let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n_query.div_ceil(QUERY_CHUNK))
-        .into_par_iter()
-        .map(|c| {
-            let range = c * QUERY_CHUNK..((c + 1) * QUERY_CHUNK).min(n_query);
-            let mut counts = Vec::with_capacity(range.len());
+    debug_assert_eq!(h.len(), tree.len());
+    let groups: Vec<TaskLists> = tree
+        .leaves
+        .par_chunks(LEAVES_PER_TASK)
+        .map(|ids| {
+            let mut heads = Vec::new();
             let mut flat = Vec::new();
-            for i in range {
-                let before = flat.len();
-                tree.for_each_neighbour(pos, h, i, support, |j| flat.push(j as u32));
-                flat[before..].sort_unstable();
-                counts.push((flat.len() - before) as u32);
+            let mut near = Vec::new();
+            for &id in ids {
+                tree.leaf_lists(id, &mut near, n_query, support, &mut heads, &mut flat);
             }
-            (counts, flat)
+            (heads, flat)
         })
         .collect();
-    NeighbourList::from_chunks(chunks, n_query)
+    let mut start = vec![0u32; n_query + 1];
+    for (heads, _) in &groups {
+        for &(i, c) in heads {
+            start[i as usize + 1] = c;
+        }
+    }
+    debug_assert!(
+        groups.iter().map(|(_, f)| f.len()).sum::<usize>() <= u32::MAX as usize,
+        "more neighbour entries than a u32 CSR can index"
+    );
+    for i in 0..n_query {
+        start[i + 1] += start[i];
+    }
+    let mut j = vec![0u32; start[n_query] as usize];
+    for (heads, flat) in &groups {
+        let mut off = 0;
+        for &(i, c) in heads {
+            let (c, dst) = (c as usize, start[i as usize] as usize);
+            j[dst..dst + c].copy_from_slice(&flat[off..off + c]);
+            off += c;
+        }
+    }
+    NeighbourList { start, j }
 }
 
 /// O(N²) reference with the same rule, for tests.
 pub fn brute_force_lists(pos: &[Vec3], h: &[f64], n_query: usize, support: f64) -> NeighbourList {
     debug_assert!(n_query <= pos.len());
-    let mut counts = Vec::with_capacity(n_query);
-    let mut flat = Vec::new();
+    let mut start = Vec::with_capacity(n_query + 1);
+    let mut j = Vec::new();
+    start.push(0u32);
     for i in 0..n_query {
-        let before = flat.len();
-        for j in 0..pos.len() {
-            if j != i && interacts(&pos[i], &pos[j], h[i], h[j], support) {
-                flat.push(j as u32);
+        for k in 0..pos.len() {
+            if k != i && interacts(&pos[i], &pos[k], h[i], h[k], support) {
+                j.push(k as u32);
             }
         }
-        counts.push((flat.len() - before) as u32);
+        start.push(j.len() as u32);
     }
-    NeighbourList::from_chunks(vec![(counts, flat)], n_query)
+    NeighbourList { start, j }
 }
