@@ -268,7 +268,9 @@ fn check_header(
             return Err(bad(format!("invalid metadata key {k:?}")));
         }
         if RESERVED_KEYS.contains(&k.as_str()) {
-            return Err(bad(format!("metadata key {k:?} is reserved for the format")));
+            return Err(bad(format!(
+                "metadata key {k:?} is reserved for the format"
+            )));
         }
         if meta[..i].iter().any(|(k2, _)| k2 == k) {
             return Err(bad(format!("duplicate metadata key {k:?}")));
@@ -577,9 +579,9 @@ pub fn read_table(text: &str, path: &Path) -> Result<Table, CdatError> {
                     }
                 }
                 "n" => {
-                    let n = value
-                        .parse::<usize>()
-                        .map_err(|_| rd.meta_err(ln, format!("n must be a count, got {value:?}")))?;
+                    let n = value.parse::<usize>().map_err(|_| {
+                        rd.meta_err(ln, format!("n must be a count, got {value:?}"))
+                    })?;
                     declared_n = Some((n, ln));
                 }
                 _ => meta.push((key.to_string(), rd.parse_value(ln, value)?)),

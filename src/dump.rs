@@ -60,7 +60,10 @@ impl DimRule {
 pub enum ValueKind {
     Real,
     /// An integer in `min..=max` (stored exactly in an f64).
-    Int { min: i64, max: i64 },
+    Int {
+        min: i64,
+        max: i64,
+    },
 }
 
 /// One dump column.
@@ -139,47 +142,174 @@ use Group::{Accel, Base, Eos, Rad, Restart};
 
 /// Every field, in file column order.
 pub static FIELDS: &[Field] = &[
-    plotted(real("x", "cm", Base, All, |p, i| p.s.x[i].x, |p, i, v| p.s.x[i].x = v)),
-    plotted(real("y", "cm", Base, AtLeast(2), |p, i| p.s.x[i].y, |p, i, v| p.s.x[i].y = v)),
-    plotted(real("z", "cm", Base, AtLeast(3), |p, i| p.s.x[i].z, |p, i, v| p.s.x[i].z = v)),
-    real("vx", "cm/s", Base, All, |p, i| p.s.v[i].x, |p, i, v| p.s.v[i].x = v),
-    real("vy", "cm/s", Base, AtLeast(2), |p, i| p.s.v[i].y, |p, i, v| p.s.v[i].y = v),
-    real("vz", "cm/s", Base, AtLeast(3), |p, i| p.s.v[i].z, |p, i, v| p.s.v[i].z = v),
-    plotted(real("density", "g/cm^3", Base, All, |p, i| p.rho[i], |p, i, v| p.rho[i] = v)),
+    plotted(real(
+        "x",
+        "cm",
+        Base,
+        All,
+        |p, i| p.s.x[i].x,
+        |p, i, v| p.s.x[i].x = v,
+    )),
+    plotted(real(
+        "y",
+        "cm",
+        Base,
+        AtLeast(2),
+        |p, i| p.s.x[i].y,
+        |p, i, v| p.s.x[i].y = v,
+    )),
+    plotted(real(
+        "z",
+        "cm",
+        Base,
+        AtLeast(3),
+        |p, i| p.s.x[i].z,
+        |p, i, v| p.s.x[i].z = v,
+    )),
+    real(
+        "vx",
+        "cm/s",
+        Base,
+        All,
+        |p, i| p.s.v[i].x,
+        |p, i, v| p.s.v[i].x = v,
+    ),
+    real(
+        "vy",
+        "cm/s",
+        Base,
+        AtLeast(2),
+        |p, i| p.s.v[i].y,
+        |p, i, v| p.s.v[i].y = v,
+    ),
+    real(
+        "vz",
+        "cm/s",
+        Base,
+        AtLeast(3),
+        |p, i| p.s.v[i].z,
+        |p, i, v| p.s.v[i].z = v,
+    ),
+    plotted(real(
+        "density",
+        "g/cm^3",
+        Base,
+        All,
+        |p, i| p.rho[i],
+        |p, i, v| p.rho[i] = v,
+    )),
     real("temp", "K", Base, All, |p, i| p.t[i], |p, i, v| p.t[i] = v),
-    real("energy", "erg/g", Base, All, |p, i| p.s.e[i], |p, i, v| p.s.e[i] = v),
-    real("h", "cm", Base, All, |p, i| p.s.h[i], |p, i, v| p.s.h[i] = v),
-    real("pressure", "dyn/cm^2", Base, All, |p, i| p.p[i], |p, i, v| p.p[i] = v),
+    real(
+        "energy",
+        "erg/g",
+        Base,
+        All,
+        |p, i| p.s.e[i],
+        |p, i, v| p.s.e[i] = v,
+    ),
+    real(
+        "h",
+        "cm",
+        Base,
+        All,
+        |p, i| p.s.h[i],
+        |p, i, v| p.s.h[i] = v,
+    ),
+    real(
+        "pressure",
+        "dyn/cm^2",
+        Base,
+        All,
+        |p, i| p.p[i],
+        |p, i, v| p.p[i] = v,
+    ),
     plotted(int(
-        real("phase", "1", Base, All, |p, i| p.phase[i] as f64, |p, i, v| {
-            p.phase[i] = v as i32
-        }),
+        real(
+            "phase",
+            "1",
+            Base,
+            All,
+            |p, i| p.phase[i] as f64,
+            |p, i, v| p.phase[i] = v as i32,
+        ),
         i32::MIN as i64,
         i32::MAX as i64,
     )),
     real("mass", "g", Base, All, |p, i| p.m[i], |p, i, v| p.m[i] = v),
     plotted(int(
-        real("region", "1", Base, All, |p, i| p.region[i] as f64 + 1.0, |p, i, v| {
-            p.region[i] = (v - 1.0) as u32
-        }),
+        real(
+            "region",
+            "1",
+            Base,
+            All,
+            |p, i| p.region[i] as f64 + 1.0,
+            |p, i, v| p.region[i] = (v - 1.0) as u32,
+        ),
         1,
         u32::MAX as i64 + 1,
     )),
     int(
-        real("pnum", "1", Base, All, |p, i| p.pnum[i] as f64, |p, i, v| {
-            p.pnum[i] = v as u64
-        }),
+        real(
+            "pnum",
+            "1",
+            Base,
+            All,
+            |p, i| p.pnum[i] as f64,
+            |p, i, v| p.pnum[i] = v as u64,
+        ),
         0,
         EXACT_INT,
     ),
-    real("art_visc", "1", Eos, All, |p, i| p.art_visc[i], |p, i, v| p.art_visc[i] = v),
-    real("rhodelv", "g/cm^3/s", Eos, All, |p, i| p.rhodelv[i], |p, i, v| p.rhodelv[i] = v),
-    real("ax", "cm/s^2", Accel, All, |p, i| p.a[i].x, |p, i, v| p.a[i].x = v),
-    real("ay", "cm/s^2", Accel, AtLeast(2), |p, i| p.a[i].y, |p, i, v| p.a[i].y = v),
-    real("az", "cm/s^2", Accel, AtLeast(3), |p, i| p.a[i].z, |p, i, v| p.a[i].z = v),
+    real(
+        "art_visc",
+        "1",
+        Eos,
+        All,
+        |p, i| p.art_visc[i],
+        |p, i, v| p.art_visc[i] = v,
+    ),
+    real(
+        "rhodelv",
+        "g/cm^3/s",
+        Eos,
+        All,
+        |p, i| p.rhodelv[i],
+        |p, i, v| p.rhodelv[i] = v,
+    ),
+    real(
+        "ax",
+        "cm/s^2",
+        Accel,
+        All,
+        |p, i| p.a[i].x,
+        |p, i, v| p.a[i].x = v,
+    ),
+    real(
+        "ay",
+        "cm/s^2",
+        Accel,
+        AtLeast(2),
+        |p, i| p.a[i].y,
+        |p, i, v| p.a[i].y = v,
+    ),
+    real(
+        "az",
+        "cm/s^2",
+        Accel,
+        AtLeast(3),
+        |p, i| p.a[i].z,
+        |p, i, v| p.a[i].z = v,
+    ),
     real("r", "cm", Rad, All, |p, i| radius(&p.s.x[i]), ignore),
     // Angle about the origin measured from the line x = 0 (the +y axis) toward +x.
-    real("theta", "rad", Rad, All, |p, i| p.s.x[i].x.atan2(p.s.x[i].y), ignore),
+    real(
+        "theta",
+        "rad",
+        Rad,
+        All,
+        |p, i| p.s.x[i].x.atan2(p.s.x[i].y),
+        ignore,
+    ),
     real(
         "vr",
         "cm/s",
@@ -196,18 +326,35 @@ pub static FIELDS: &[Field] = &[
         ignore,
     ),
     int(
-        real("material", "1", Restart, All, |p, i| p.material[i] as f64, |p, i, v| {
-            p.material[i] = v as u32
-        }),
+        real(
+            "material",
+            "1",
+            Restart,
+            All,
+            |p, i| p.material[i] as f64,
+            |p, i, v| p.material[i] = v as u32,
+        ),
         0,
         u32::MAX as i64,
     ),
-    real("eos_hist", "1", Restart, All, |p, i| p.eos_hist[i], |p, i, v| p.eos_hist[i] = v),
+    real(
+        "eos_hist",
+        "1",
+        Restart,
+        All,
+        |p, i| p.eos_hist[i],
+        |p, i, v| p.eos_hist[i] = v,
+    ),
     Field {
         continuity_only: true,
-        ..real("rho_evolved", "g/cm^3", Restart, All, |p, i| p.s.rho[i], |p, i, v| {
-            p.s.rho[i] = v
-        })
+        ..real(
+            "rho_evolved",
+            "g/cm^3",
+            Restart,
+            All,
+            |p, i| p.s.rho[i],
+            |p, i, v| p.s.rho[i] = v,
+        )
     },
 ];
 
@@ -415,11 +562,7 @@ fn dump_dim(t: &Table, path: &Path) -> Result<usize, DumpError> {
     }
 }
 
-fn check_int(
-    f: &'static Field,
-    col: &[f64],
-    path: &Path,
-) -> Result<(), DumpError> {
+fn check_int(f: &'static Field, col: &[f64], path: &Path) -> Result<(), DumpError> {
     if let ValueKind::Int { min, max } = f.kind {
         let ok = |v: f64| v.fract() == 0.0 && v >= min as f64 && v <= max as f64;
         if let Some(row) = col.iter().position(|&v| !ok(v)) {
@@ -537,7 +680,10 @@ mod tests {
     fn field_names_unique_and_valid() {
         for (i, f) in FIELDS.iter().enumerate() {
             assert!(FIELDS[..i].iter().all(|g| g.name != f.name), "{}", f.name);
-            assert!(f.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
+            assert!(f
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_'));
         }
     }
 
@@ -548,20 +694,22 @@ mod tests {
             plot,
             ..Default::default()
         };
-        let names = |o: &DumpOptions| -> Vec<&str> {
-            fields(o).unwrap().iter().map(|f| f.name).collect()
-        };
+        let names =
+            |o: &DumpOptions| -> Vec<&str> { fields(o).unwrap().iter().map(|f| f.name).collect() };
         assert_eq!(
             names(&o(1, false)),
             [
-                "x", "vx", "density", "temp", "energy", "h", "pressure", "phase", "mass",
-                "region", "pnum", "material", "eos_hist"
+                "x", "vx", "density", "temp", "energy", "h", "pressure", "phase", "mass", "region",
+                "pnum", "material", "eos_hist"
             ]
         );
         assert_eq!(names(&o(2, true)), ["x", "y", "density", "phase", "region"]);
         let mut p3 = o(3, true);
         p3.plot_extra = vec!["temp".into()];
-        assert_eq!(names(&p3), ["x", "y", "z", "density", "temp", "phase", "region"]);
+        assert_eq!(
+            names(&p3),
+            ["x", "y", "z", "density", "temp", "phase", "region"]
+        );
         p3.plot_extra = vec!["bogus".into()];
         assert!(matches!(fields(&p3), Err(DumpError::UnknownPlotField(_))));
         assert!(matches!(fields(&o(4, false)), Err(DumpError::BadDim(4))));

@@ -31,21 +31,44 @@ fn good_file_reads() {
 fn truncated_file() {
     let text: String = GOOD.lines().take(6).map(|l| format!("{l}\n")).collect();
     let e = err(&text);
-    assert!(matches!(e, CdatError::RowCountMismatch { declared: 2, found: 1, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            CdatError::RowCountMismatch {
+                declared: 2,
+                found: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
     names_line(&e, 3);
 }
 
 #[test]
 fn row_with_missing_column() {
     let e = err(&GOOD.replace("1e-300 5 2.7", "1e-300 5"));
-    assert!(matches!(e, CdatError::WrongColumnCount { expected: 3, found: 2, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            CdatError::WrongColumnCount {
+                expected: 3,
+                found: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
     names_line(&e, 7);
 }
 
 #[test]
 fn row_with_extra_column() {
     let e = err(&GOOD.replace("1e-300 5 2.7", "1e-300 5 2.7 9"));
-    assert!(matches!(e, CdatError::WrongColumnCount { found: 4, .. }), "{e}");
+    assert!(
+        matches!(e, CdatError::WrongColumnCount { found: 4, .. }),
+        "{e}"
+    );
     names_line(&e, 7);
 }
 
@@ -132,7 +155,16 @@ fn valid_dump() -> String {
     let mut p = Particles::default();
     for i in 0..4 {
         let f = i as f64;
-        p.push(Vec3::new(f, -f, 0.5), Vec3::new(1e-7, f, 3.0), 1.0, 0.1, 2.7, 300.0, 1, 0);
+        p.push(
+            Vec3::new(f, -f, 0.5),
+            Vec3::new(1e-7, f, 3.0),
+            1.0,
+            0.1,
+            2.7,
+            300.0,
+            1,
+            0,
+        );
     }
     let opts = DumpOptions {
         dim: 3,

@@ -14,7 +14,10 @@ fn earlier_version_dump_loads() {
     let p = &d.particles;
     assert_eq!(d.dim, 1);
     assert_eq!(p.len(), 3);
-    assert_eq!(p.s.x.iter().map(|x| x.x).collect::<Vec<_>>(), [0.001, 0.003, 0.401]);
+    assert_eq!(
+        p.s.x.iter().map(|x| x.x).collect::<Vec<_>>(),
+        [0.001, 0.003, 0.401]
+    );
     assert!(p.s.v[2].x.is_sign_negative() && p.s.v[2].x == 0.0);
     assert_eq!(p.rho, [4.0, 4.0, 1.0]);
     assert_eq!(p.s.e, [5.6124e8; 3]);
@@ -30,4 +33,18 @@ fn earlier_version_dump_loads() {
         .meta
         .iter()
         .any(|(k, v)| k == "code_version" && *v == sphc::cdat::MetaValue::Str("0.0.1".into())));
+}
+
+/// The example in docs/cdat.md §2 is a valid dump (keeps the spec honest).
+#[test]
+fn spec_example_loads() {
+    let doc = include_str!("../docs/cdat.md");
+    let start = doc.find("```text\n").unwrap() + "```text\n".len();
+    let len = doc[start..].find("```").unwrap();
+    let t = sphc::cdat::read_table(&doc[start..start + len], Path::new("docs/cdat.md")).unwrap();
+    assert_eq!(t.rows, 2);
+    assert_eq!(t.units.len(), t.columns.len());
+    let d = sphc::dump::from_table(&t, Path::new("docs/cdat.md")).unwrap();
+    assert_eq!(d.particles.region, [0, 1]);
+    assert_eq!(d.particles.s.e, [5.6124e8; 2]);
 }

@@ -69,7 +69,10 @@ fn history_appends_lines_in_order() {
     append_line_synced(&f, "t e").unwrap();
     append_line_synced(&f, "0 1.5\n").unwrap();
     append_line_synced(&f, "1e-6 1.25").unwrap();
-    assert_eq!(std::fs::read_to_string(&f).unwrap(), "t e\n0 1.5\n1e-6 1.25\n");
+    assert_eq!(
+        std::fs::read_to_string(&f).unwrap(),
+        "t e\n0 1.5\n1e-6 1.25\n"
+    );
     let err = append_line_synced(&d.join("nope").join("history"), "x").unwrap_err();
     assert!(matches!(err, IoError::Open { .. }), "{err}");
     std::fs::remove_dir_all(&d).unwrap();

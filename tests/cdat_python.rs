@@ -39,7 +39,9 @@ fn python_ready() -> bool {
     {
         Ok(o) if o.status.success() => true,
         Ok(_) => {
-            eprintln!("note: numpy/pandas not installed for python3; skipping the python load test");
+            eprintln!(
+                "note: numpy/pandas not installed for python3; skipping the python load test"
+            );
             false
         }
         Err(_) => {
@@ -55,7 +57,15 @@ fn dump_loads_with_pandas_and_numpy() {
         return;
     }
     let mut p = Particles::default();
-    let hard = [0.1 + 0.2, -0.0, 5e-324, 1e-300, 1e300, 123456789.123, -7.5e-6];
+    let hard = [
+        0.1 + 0.2,
+        -0.0,
+        5e-324,
+        1e-300,
+        1e300,
+        123456789.123,
+        -7.5e-6,
+    ];
     for (i, &v) in hard.iter().enumerate() {
         p.push(
             Vec3::new(v, i as f64, -v),
@@ -76,7 +86,10 @@ fn dump_loads_with_pandas_and_numpy() {
         ..Default::default()
     };
     let meta = vec![
-        ("run_title".into(), MetaValue::Str("a # with \"quotes\"".into())),
+        (
+            "run_title".into(),
+            MetaValue::Str("a # with \"quotes\"".into()),
+        ),
         ("time".into(), MetaValue::Num(1.452e-6)),
     ];
     let t = to_table(&p, &opts, meta.clone()).unwrap();

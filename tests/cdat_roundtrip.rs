@@ -59,7 +59,16 @@ fn random_particles(n: usize, dim: usize, continuity: bool, seed: u64) -> Partic
         let x = r.vec(dim);
         let v = r.vec(dim);
         let (m, h, rho, t) = (r.f64(), r.f64(), r.f64(), r.f64());
-        p.push(x, v, m, h, rho, t, (r.next() % 7) as u32, (r.next() % 3) as u32);
+        p.push(
+            x,
+            v,
+            m,
+            h,
+            rho,
+            t,
+            (r.next() % 7) as u32,
+            (r.next() % 3) as u32,
+        );
         p.s.e[i] = r.f64();
         p.p[i] = r.f64();
         p.phase[i] = (r.next() % 70) as i32 - 10;
@@ -81,8 +90,7 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
 
 fn same_vec_bits(a: &[Vec3], b: &[Vec3]) -> bool {
     a.len() == b.len()
-        && a
-            .iter()
+        && a.iter()
             .zip(b)
             .all(|(x, y)| (0..3).all(|k| x[k].to_bits() == y[k].to_bits()))
 }
@@ -198,7 +206,16 @@ fn rad_columns_are_ignored_on_read() {
 fn rad_columns_are_derived_from_position_and_velocity() {
     let mut p = Particles::default();
     // A particle at (3, 4) moving radially outward at 10 cm/s.
-    p.push(Vec3::new(3.0, 4.0, 0.0), Vec3::new(6.0, 8.0, 0.0), 1.0, 1.0, 1.0, 300.0, 0, 0);
+    p.push(
+        Vec3::new(3.0, 4.0, 0.0),
+        Vec3::new(6.0, 8.0, 0.0),
+        1.0,
+        1.0,
+        1.0,
+        300.0,
+        0,
+        0,
+    );
     let opts = DumpOptions {
         dim: 2,
         dump_rad: true,
