@@ -77,3 +77,27 @@ fn history_appends_lines_in_order() {
     assert!(matches!(err, IoError::Open { .. }), "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A history file: header once (no `n`), rows appended one by one, read back.
+#[test]
+fn history_file_is_a_cdat_table() {
+    use sphc::cdat::{format_row, read_table, write_header, MetaValue};
+    let d = scratch("histcdat");
+    let f = d.join("history");
+    let cols = vec!["time".to_string(), "ke".to_string()];
+    let units = vec!["s".to_string(), "erg".to_string()];
+    let meta = vec![("kind".to_string(), MetaValue::Str("history".into()))];
+    write_atomic(&f, |w| write_header(w, &meta, &cols, &units, None)).unwrap();
+    let rows = [[0.0, 2.77e11], [4.953e-10, 0.1 + 0.2]];
+    for (i, r) in rows.iter().enumerate() {
+        append_line_synced(&f, &format_row(r, &cols, i).unwrap()).unwrap();
+    }
+    let t = read_table(&std::fs::read_to_string(&f).unwrap(), &f).unwrap();
+    assert_eq!(t.rows, 2);
+    assert_eq!(t.column("ke").unwrap(), [2.77e11, 0.1 + 0.2]);
+    assert!(format_row(&[f64::INFINITY, 0.0], &cols, 7)
+        .unwrap_err()
+        .to_string()
+        .contains("\"time\", row 7"));
+    std::fs::remove_dir_all(&d).unwrap();
+}
