@@ -1,0 +1,143 @@
+//! Semantic errors of a deck: each names file:line:column and what was expected.
+use sphc::problem::load_str;
+
+/// The message of a deck that must fail.
+fn fails(text: &str) -> String {
+    match load_str(text, "t.inp", None) {
+        Ok(_) => panic!("deck was accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn assert_msg(text: &str, at: &str, words: &[&str]) {
+    let m = fails(text);
+    assert!(m.starts_with(at), "expected `{at}` at the start of: {m}");
+    for w in words {
+        assert!(m.contains(w), "expected `{w}` in: {m}");
+    }
+}
+
+const REGION: &str = "set_region gas\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\nend_region\n";
+
+#[test]
+fn unknown_parameter_suggests() {
+    // (`dimenson = 2` would define a user variable: the script layer's rule)
+    assert_msg("dimenson 2\n", "t.inp:1:1", &["dimenson", "dimension"]);
+    assert_msg("set_region a\n densty = 2\nend_region\n", "t.inp:2:2", &["densty", "density"]);
+}
+
+#[test]
+fn unknown_statement_in_a_built_deck_suggests() {
+    use sphc::script::{Deck, Item, Span, Stmt};
+    let span = Span::new("d.inp".into(), 3, 5);
+    let deck = Deck { items: vec![Item::Stmt(Stmt { name: "max_tme".into(), span, assign: true, args: vec![] })] };
+    let m = sphc::problem::build_problem(&deck).unwrap_err().to_string();
+    assert!(m.starts_with("d.inp:3:5: unknown parameter `max_tme`") && m.contains("`max_time`"), "{m}");
+}
+
+#[test]
+fn dimension_out_of_range() {
+    assert_msg("dimension = 4\n", "t.inp:1:13", &["dimension", "[1, 3]"]);
+    assert_msg("dimension = 0\n", "t.inp:1:13", &["out of range"]);
+    assert_msg("dimension = 1.5\n", "t.inp:1:13", &["integer"]);
+}
+
+#[test]
+fn err_tol_must_be_positive() {
+    assert_msg("err_tol = 0\n", "t.inp:1:11", &["err_tol", "(0, 1)"]);
+}
+
+#[test]
+fn string_where_number_expected() {
+    assert_msg("max_time = \"soon\"\n", "t.inp:1:12", &["a number", "string"]);
+}
+
+#[test]
+fn duplicate_parameter_names_both_lines() {
+    assert_msg("max_time = 1e-6\nmax_time = 2e-6\n", "t.inp:2:1", &["twice", "t.inp:1:1"]);
+    let d = "set_region gas\n material pg\n material pg\nend_region\n";
+    assert_msg(d, "t.inp:3:2", &["material", "twice", "t.inp:2:2"]);
+}
+
+#[test]
+fn non_positive_density_and_temperature() {
+    assert_msg("set_region gas\n density = -1\nend_region\n", "t.inp:2:12", &["density", "out of range"]);
+    assert_msg("set_region gas\n temp = 0\nend_region\n", "t.inp:2:9", &["temp", "out of range"]);
+}
+
+#[test]
+fn begin_region_of_undefined_region() {
+    let d = format!("{REGION}begin_region gaz\n do_block 1\n");
+    assert_msg(&d, "t.inp:8:1", &["gaz", "no set_region", "gas"]);
+}
+
+#[test]
+fn wrong_number_of_arguments() {
+    let d = format!("{REGION}begin_region gas\n do_sphere 1 2\n");
+    assert_msg(&d, "t.inp:9:2", &["wrong number of arguments", "do_sphere R"]);
+    assert_msg("boundary xmin\n", "t.inp:1:1", &["wrong number", "boundary FACE TYPE"]);
+    assert_msg("set_region gas\n vary_temp 1\nend_region\n", "t.inp:2:2", &["vary_temp", "2 numbers"]);
+}
+
+#[test]
+fn unknown_material_and_eos_suggest() {
+    let d = "set_region a\n material al6016\n eos pg\nend_region\n";
+    assert_msg(d, "t.inp:2:2", &["material", "al6016", "al6061"]);
+    let d = "set_region a\n material pg\n eos gurn\nend_region\n";
+    assert_msg(d, "t.inp:3:6", &["gurn", "grun"]);
+}
+
+#[test]
+fn missing_material_or_eos() {
+    assert_msg("set_region a\n eos pg\nend_region\n", "t.inp:1:1", &["region \"a\"", "material"]);
+    assert_msg("set_region a\n material pg\nend_region\n", "t.inp:1:1", &["eos"]);
+}
+
+#[test]
+fn boundary_and_symmetry_checks() {
+    assert_msg("boundary xmin bounce\n", "t.inp:1:15", &["bounce", "boundary type"]);
+    assert_msg("dimension = 1\nsymmetry y\n", "t.inp:2:10", &["beyond dimension 1"]);
+    assert_msg("boundary xmin periodic\n", "t.inp:1:1", &["per_offset"]);
+}
+
+#[test]
+fn build_checks() {
+    let d = format!("{REGION}begin_region gas\n origin 0\n");
+    assert_msg(&d, "t.inp:8:1", &["builds nothing"]);
+    let d = format!("{REGION}begin_region gas\n do_block -1\n");
+    assert_msg(&d, "t.inp:9:11", &["length", "> 0"]);
+    let d = format!("{REGION}begin_region gas\n do_cylinder 1 1\n");
+    assert_msg(&d, "t.inp:9:2", &["do_cylinder", "dimension 2 or 3"]);
+    let d = format!("{REGION}begin_region gas\n do_block 1\n part_mult = 0\n");
+    assert_msg(&d, "t.inp:10:14", &["part_mult", "out of range"]);
+}
+
+#[test]
+fn vary_density_needs_eos_test() {
+    let d = "set_region a\n material pg\n eos pg\n gamma = 1.4\n mu = 1\n density = 1\n vary_density 1 2\nend_region\n";
+    assert_msg(d, "t.inp:7:2", &["eos_test"]);
+}
+
+#[test]
+fn region_never_built_is_a_warning() {
+    let pr = load_str(REGION, "t.inp", None).unwrap();
+    assert_eq!(pr.warnings.len(), 1);
+    assert!(pr.warnings[0].to_string().starts_with("t.inp:1:1: warning"), "{}", pr.warnings[0]);
+}
+
+#[test]
+fn material_without_density_needs_one() {
+    let d = "set_region a\n material pg\n eos pg\n gamma = 1.4\n mu = 1\nend_region\n";
+    assert_msg(d, "t.inp:1:1", &["density"]);
+}
+
+#[test]
+fn setup_capacity_and_resolution_errors() {
+    let d = format!("nparticles = 10\ndx = 0.01\n{REGION}begin_region gas\n do_block 1\n");
+    let pr = load_str(&d, "t.inp", None).unwrap();
+    let e = sphc::setup::make_particles(&pr).unwrap_err();
+    assert!(e.to_string().contains("100 particles") && e.to_string().contains("nparticles = 10"), "{e}");
+    let d = format!("{REGION}begin_region gas\n do_block 1\n");
+    let pr = load_str(&d, "t.inp", None).unwrap();
+    assert!(matches!(sphc::setup::make_particles(&pr), Err(sphc::setup::SetupError::NoResolution)));
+}
