@@ -62,7 +62,10 @@ pub fn write_par(pr: &Problem) -> String {
         }
     }
     for b in &pr.boundaries {
-        let pos = b.position.map(|p| format!(" {}", fmt_num(p))).unwrap_or_default();
+        let pos = b
+            .position
+            .map(|p| format!(" {}", fmt_num(p)))
+            .unwrap_or_default();
         let _ = writeln!(out, "boundary {} {}{pos}", b.face.name(), b.kind.name());
     }
     for (f, v) in &pr.per_offsets {
@@ -76,7 +79,13 @@ pub fn write_par(pr: &Problem) -> String {
         out.push_str("print_eos_table\n");
     }
     for u in &pr.units {
-        let _ = writeln!(out, "set_units {} {} {}", u.quantity, fmt_str(&u.label), fmt_num(u.factor));
+        let _ = writeln!(
+            out,
+            "set_units {} {} {}",
+            u.quantity,
+            fmt_str(&u.label),
+            fmt_num(u.factor)
+        );
     }
     for v in &pr.plot_vars {
         let _ = writeln!(out, "plot_var {v}");

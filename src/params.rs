@@ -34,7 +34,10 @@ pub enum Kind {
     /// Exactly two numbers.
     Pair,
     /// A bare flag with between `min` and `max` optional numbers.
-    Reals { min: usize, max: usize },
+    Reals {
+        min: usize,
+        max: usize,
+    },
 }
 
 impl Kind {
@@ -114,13 +117,30 @@ impl ParamSpec {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamError {
     #[error("`{name}` expects {expected}, got {got} argument(s)")]
-    WrongCount { name: String, expected: String, got: usize },
+    WrongCount {
+        name: String,
+        expected: String,
+        got: usize,
+    },
     #[error("`{name}` expects {expected}, got {got}")]
-    WrongType { name: String, expected: String, got: String },
+    WrongType {
+        name: String,
+        expected: String,
+        got: String,
+    },
     #[error("`{name}` = {value} is out of range {range}")]
-    OutOfRange { name: String, value: f64, range: String },
+    OutOfRange {
+        name: String,
+        value: f64,
+        range: String,
+    },
     #[error("`{name}`: `{got}` is not one of {allowed}{hint}")]
-    BadChoice { name: String, got: String, allowed: String, hint: String },
+    BadChoice {
+        name: String,
+        got: String,
+        allowed: String,
+        hint: String,
+    },
     #[error("`{name}` is not a parameter here{hint}")]
     Unknown { name: String, hint: String },
 }
@@ -129,9 +149,13 @@ impl ParamError {
     /// The span to report: the offending argument if there is one.
     pub fn span_in(&self, stmt: &Stmt) -> Span {
         match self {
-            ParamError::WrongType { .. } | ParamError::OutOfRange { .. } | ParamError::BadChoice { .. } => {
-                stmt.args.first().map(|a| a.span.clone()).unwrap_or_else(|| stmt.span.clone())
-            }
+            ParamError::WrongType { .. }
+            | ParamError::OutOfRange { .. }
+            | ParamError::BadChoice { .. } => stmt
+                .args
+                .first()
+                .map(|a| a.span.clone())
+                .unwrap_or_else(|| stmt.span.clone()),
             _ => stmt.span.clone(),
         }
     }
@@ -147,11 +171,19 @@ fn value_kind(v: &Value) -> String {
 }
 
 fn wrong_count(spec: &ParamSpec, got: usize) -> ParamError {
-    ParamError::WrongCount { name: spec.name.into(), expected: spec.kind.describe(), got }
+    ParamError::WrongCount {
+        name: spec.name.into(),
+        expected: spec.kind.describe(),
+        got,
+    }
 }
 
 fn wrong_type(spec: &ParamSpec, v: &Value) -> ParamError {
-    ParamError::WrongType { name: spec.name.into(), expected: spec.kind.describe(), got: value_kind(v) }
+    ParamError::WrongType {
+        name: spec.name.into(),
+        expected: spec.kind.describe(),
+        got: value_kind(v),
+    }
 }
 
 fn nums(spec: &ParamSpec, args: &[Arg], min: usize, max: usize) -> Result<Vec<f64>, ParamError> {
@@ -170,7 +202,11 @@ fn check_range(spec: &ParamSpec, x: f64) -> Result<f64, ParamError> {
     if spec.in_range(x) {
         Ok(x)
     } else {
-        Err(ParamError::OutOfRange { name: spec.name.into(), value: x, range: spec.range_text() })
+        Err(ParamError::OutOfRange {
+            name: spec.name.into(),
+            value: x,
+            range: spec.range_text(),
+        })
     }
 }
 
@@ -208,7 +244,11 @@ impl ParamValue for i64 {
     fn parse(spec: &ParamSpec, args: &[Arg]) -> Result<Self, ParamError> {
         let x = nums(spec, args, 1, 1)?[0];
         if x != x.trunc() || x.abs() > 9.0e15 {
-            return Err(ParamError::WrongType { name: spec.name.into(), expected: spec.kind.describe(), got: format!("the number {x}") });
+            return Err(ParamError::WrongType {
+                name: spec.name.into(),
+                expected: spec.kind.describe(),
+                got: format!("the number {x}"),
+            });
         }
         Ok(x as i64)
     }
@@ -235,7 +275,9 @@ impl ParamValue for bool {
 
 impl ParamValue for String {
     fn parse(spec: &ParamSpec, args: &[Arg]) -> Result<Self, ParamError> {
-        let [a] = args else { return Err(wrong_count(spec, args.len())) };
+        let [a] = args else {
+            return Err(wrong_count(spec, args.len()));
+        };
         let s = match &a.value {
             Value::Str(s) | Value::Ident(s) => s.clone(),
             v => return Err(wrong_type(spec, v)),
@@ -243,7 +285,12 @@ impl ParamValue for String {
         if let Kind::Choice(allowed) = spec.kind {
             if !allowed.contains(&s.as_str()) {
                 let hint = did_you_mean(&s, allowed);
-                return Err(ParamError::BadChoice { name: spec.name.into(), got: s, allowed: allowed.join(", "), hint });
+                return Err(ParamError::BadChoice {
+                    name: spec.name.into(),
+                    got: s,
+                    allowed: allowed.join(", "),
+                    hint,
+                });
             }
         }
         Ok(s)
@@ -264,7 +311,12 @@ impl ParamValue for Vec3 {
         Ok(out)
     }
     fn render(&self, _: &ParamSpec) -> Option<String> {
-        Some(format!("{} {} {}", fmt_num(self.x), fmt_num(self.y), fmt_num(self.z)))
+        Some(format!(
+            "{} {} {}",
+            fmt_num(self.x),
+            fmt_num(self.y),
+            fmt_num(self.z)
+        ))
     }
 }
 
@@ -286,7 +338,12 @@ impl ParamValue for Vec<f64> {
         nums(spec, args, min, max)
     }
     fn render(&self, _: &ParamSpec) -> Option<String> {
-        Some(self.iter().map(|&x| fmt_num(x)).collect::<Vec<_>>().join(" "))
+        Some(
+            self.iter()
+                .map(|&x| fmt_num(x))
+                .collect::<Vec<_>>()
+                .join(" "),
+        )
     }
 }
 
@@ -384,8 +441,15 @@ const NONNEG: Option<Bound> = Some(Bound::Incl(0.0));
 const UNIT_MAX: Option<Bound> = Some(Bound::Incl(1.0));
 
 /// Strength model names of §3.7.
-pub const STRENGTH_MODELS: &[&str] =
-    &["no_strength", "elastic", "elas_perf_plas", "elas_str_hard", "elas_str_soft", "high_str_rate", "johnson_cook"];
+pub const STRENGTH_MODELS: &[&str] = &[
+    "no_strength",
+    "elastic",
+    "elas_perf_plas",
+    "elas_str_hard",
+    "elas_str_soft",
+    "high_str_rate",
+    "johnson_cook",
+];
 /// Kernel forms.
 pub const KERNELS: &[&str] = &["analytic", "table"];
 
@@ -485,7 +549,11 @@ pub const ALIASES: &[(&str, &str)] = &[("vary_dens", "vary_density")];
 
 /// The canonical name of a possibly aliased parameter.
 pub fn canonical(name: &str) -> &str {
-    ALIASES.iter().find(|(a, _)| *a == name).map(|(_, c)| *c).unwrap_or(name)
+    ALIASES
+        .iter()
+        .find(|(a, _)| *a == name)
+        .map(|(_, c)| *c)
+        .unwrap_or(name)
 }
 
 /// A command (not a parameter): syntax and meaning.
@@ -524,7 +592,10 @@ pub static COMMANDS: &[CommandSpec] = &[
 
 /// Names of the commands of one context.
 pub fn command_names(ctx: Context) -> impl Iterator<Item = &'static str> {
-    COMMANDS.iter().filter(move |c| c.context == ctx).map(|c| c.name)
+    COMMANDS
+        .iter()
+        .filter(move |c| c.context == ctx)
+        .map(|c| c.name)
 }
 
 /// Levenshtein distance (small strings only).
@@ -550,7 +621,11 @@ pub fn suggest<'a>(name: &str, known: &[&'a str]) -> Vec<&'a str> {
         .map(|k| {
             let d = edit_distance(name, k);
             // a known name containing the typed one (or vice versa) is a good guess
-            let d = if k.contains(name) || name.contains(*k) { d.min(1) } else { d };
+            let d = if k.contains(name) || name.contains(*k) {
+                d.min(1)
+            } else {
+                d
+            };
             (d, *k)
         })
         .filter(|(d, _)| *d <= limit)
@@ -581,8 +656,16 @@ impl Vocabulary for Vocab {
     }
     fn names(&self, ctx: Context) -> Vec<&'static str> {
         match ctx {
-            Context::TopLevel => GLOBAL_PARAMS.iter().map(|s| s.name).chain(command_names(ctx)).collect(),
-            Context::Region => REGION_PARAMS.iter().map(|s| s.name).chain(ALIASES.iter().map(|a| a.0)).collect(),
+            Context::TopLevel => GLOBAL_PARAMS
+                .iter()
+                .map(|s| s.name)
+                .chain(command_names(ctx))
+                .collect(),
+            Context::Region => REGION_PARAMS
+                .iter()
+                .map(|s| s.name)
+                .chain(ALIASES.iter().map(|a| a.0))
+                .collect(),
             Context::Material => MATERIAL_FIELDS.iter().map(|f| f.0).collect(),
             Context::Build => command_names(ctx).collect(),
         }
@@ -594,9 +677,15 @@ fn md_escape(s: &str) -> String {
 }
 
 fn md_table(out: &mut String, table: &[ParamSpec]) {
-    out.push_str("| name | type | default | unit | range | section | doc |\n|---|---|---|---|---|---|---|\n");
+    out.push_str(
+        "| name | type | default | unit | range | section | doc |\n|---|---|---|---|---|---|---|\n",
+    );
     for s in table {
-        let default = if s.default == "None" { "(unset)" } else { s.default };
+        let default = if s.default == "None" {
+            "(unset)"
+        } else {
+            s.default
+        };
         out.push_str(&format!(
             "| `{}` | {} | `{}` | {} | {} | {} | {} |\n",
             s.name,
@@ -619,13 +708,29 @@ pub fn parameters_markdown() -> String {
     out.push_str("\n## Region parameters (`set_region NAME ... end_region`)\n\n");
     md_table(&mut out, REGION_PARAMS);
     out.push_str("\nAliases: ");
-    let al: Vec<String> = ALIASES.iter().map(|(a, c)| format!("`{a}` = `{c}`")).collect();
+    let al: Vec<String> = ALIASES
+        .iter()
+        .map(|(a, c)| format!("`{a}` = `{c}`"))
+        .collect();
     out.push_str(&al.join(", "));
     out.push('\n');
-    for (title, ctx) in [("Top-level commands", Context::TopLevel), ("Geometry commands (`begin_region NAME` body)", Context::Build)] {
-        out.push_str(&format!("\n## {title}\n\n| syntax | section | doc |\n|---|---|---|\n"));
+    for (title, ctx) in [
+        ("Top-level commands", Context::TopLevel),
+        (
+            "Geometry commands (`begin_region NAME` body)",
+            Context::Build,
+        ),
+    ] {
+        out.push_str(&format!(
+            "\n## {title}\n\n| syntax | section | doc |\n|---|---|---|\n"
+        ));
         for c in COMMANDS.iter().filter(|c| c.context == ctx) {
-            out.push_str(&format!("| `{}` | {} | {} |\n", md_escape(c.syntax), c.section, md_escape(c.doc)));
+            out.push_str(&format!(
+                "| `{}` | {} | {} |\n",
+                md_escape(c.syntax),
+                c.section,
+                md_escape(c.doc)
+            ));
         }
     }
     out.push_str("\n## Material constants (`set_material NAME ... end_material`, `add_material`)\n\n| name | unit | doc |\n|---|---|---|\n");

@@ -19,10 +19,10 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use crate::eos::Eos;
-use crate::materials::{Material, MaterialTable, MAX_ADDED, MATERIAL_FIELDS};
+use crate::materials::{Material, MaterialTable, MATERIAL_FIELDS, MAX_ADDED};
 use crate::params::{
-    canonical, command_names, did_you_mean, Bound, Kind, ParamSpec, ParamValue, Params, RegionParams, GLOBAL_PARAMS,
-    REGION_PARAMS,
+    canonical, command_names, did_you_mean, Bound, Kind, ParamSpec, ParamValue, Params,
+    RegionParams, GLOBAL_PARAMS, REGION_PARAMS,
 };
 use crate::particles::Vec3;
 use crate::script::{Arg, Block, BlockKind, Context, Deck, Item, Span, Stmt, Value};
@@ -40,8 +40,10 @@ pub mod standin {
     use crate::materials::{Material, MaterialTable};
 
     /// EOS names of §3.3–3.4.
-    pub const EOS_NAMES: &[&str] =
-        &["pg", "linear", "usup", "grun", "won", "water", "moylan", "crush", "fabric", "granite", "berrea", "jwl"];
+    pub const EOS_NAMES: &[&str] = &[
+        "pg", "linear", "usup", "grun", "won", "water", "moylan", "crush", "fabric", "granite",
+        "berrea", "jwl",
+    ];
 
     /// Region options handed to an EOS constructor.
     #[derive(Debug, Clone, PartialEq, Default)]
@@ -61,7 +63,12 @@ pub mod standin {
 
     /// Two of the 24 built-in materials (§3.2), enough for the setup tests.
     pub fn builtin() -> MaterialTable {
-        let pg = Material { name: "pg".into(), number: 1, description: "Perfect Gas".into(), ..Default::default() };
+        let pg = Material {
+            name: "pg".into(),
+            number: 1,
+            description: "Perfect Gas".into(),
+            ..Default::default()
+        };
         let al = Material {
             name: "al6061".into(),
             number: 4,
@@ -72,7 +79,10 @@ pub mod standin {
             tmelt: 855.0,
             ..Default::default()
         };
-        MaterialTable { materials: vec![pg, al], n_builtin: 2 }
+        MaterialTable {
+            materials: vec![pg, al],
+            n_builtin: 2,
+        }
     }
 
     const R_GAS: f64 = 8.317e7;
@@ -91,25 +101,50 @@ pub mod standin {
             let p = self.r_mu * rho * t;
             let e = self.r_mu * t / (self.gamma - 1.0);
             let cs = (self.gamma * p / rho).sqrt();
-            Ok(Thermo { p, e, t, cs, phase: Phase::MolecGas, hist: 0.0 })
+            Ok(Thermo {
+                p,
+                e,
+                t,
+                cs,
+                phase: Phase::MolecGas,
+                hist: 0.0,
+            })
         }
         fn from_rho_e(&self, rho: f64, e: f64, _hist: f64) -> Thermo {
             let t = (self.gamma - 1.0) * e / self.r_mu;
             let p = self.r_mu * rho * t;
-            let cs = (self.gamma * p.max(0.0) / rho).sqrt().max(f64::MIN_POSITIVE);
-            Thermo { p, e, t, cs, phase: Phase::MolecGas, hist: 0.0 }
+            let cs = (self.gamma * p.max(0.0) / rho)
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            Thermo {
+                p,
+                e,
+                t,
+                cs,
+                phase: Phase::MolecGas,
+                hist: 0.0,
+            }
         }
     }
 
     /// Only `pg` until the EOS branch lands.
     pub fn make_eos(name: &str, _m: &Material, o: &EosOptions) -> Result<Arc<dyn Eos>, EosError> {
         if name != "pg" {
-            return Err(EosError::Invalid { eos: "standin", msg: format!("eos `{name}` is not built yet") });
+            return Err(EosError::Invalid {
+                eos: "standin",
+                msg: format!("eos `{name}` is not built yet"),
+            });
         }
         let (Some(gamma), Some(mu)) = (o.gamma, o.mu) else {
-            return Err(EosError::Invalid { eos: "pg", msg: "pg needs gamma and mu in the region".into() });
+            return Err(EosError::Invalid {
+                eos: "pg",
+                msg: "pg needs gamma and mu in the region".into(),
+            });
         };
-        Ok(Arc::new(PerfectGas { gamma, r_mu: R_GAS / mu }))
+        Ok(Arc::new(PerfectGas {
+            gamma,
+            r_mu: R_GAS / mu,
+        }))
     }
 }
 
@@ -126,7 +161,14 @@ pub enum Face {
 
 impl Face {
     pub const NAMES: &'static [&'static str] = &["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"];
-    const ALL: [Face; 6] = [Face::Xmin, Face::Xmax, Face::Ymin, Face::Ymax, Face::Zmin, Face::Zmax];
+    const ALL: [Face; 6] = [
+        Face::Xmin,
+        Face::Xmax,
+        Face::Ymin,
+        Face::Ymax,
+        Face::Zmin,
+        Face::Zmax,
+    ];
     pub fn axis(self) -> usize {
         self as usize / 2
     }
@@ -137,7 +179,10 @@ impl Face {
         Self::NAMES[self as usize]
     }
     fn parse(s: &str) -> Option<Face> {
-        Self::NAMES.iter().position(|n| *n == s).map(|i| Self::ALL[i])
+        Self::NAMES
+            .iter()
+            .position(|n| *n == s)
+            .map(|i| Self::ALL[i])
     }
 }
 
@@ -155,8 +200,16 @@ pub enum BoundaryKind {
 }
 
 impl BoundaryKind {
-    pub const NAMES: &'static [&'static str] =
-        &["reflect", "soft_reflect", "fixed", "glued", "ambient", "inflow", "outflow", "periodic"];
+    pub const NAMES: &'static [&'static str] = &[
+        "reflect",
+        "soft_reflect",
+        "fixed",
+        "glued",
+        "ambient",
+        "inflow",
+        "outflow",
+        "periodic",
+    ];
     const ALL: [BoundaryKind; 8] = [
         BoundaryKind::Reflect,
         BoundaryKind::SoftReflect,
@@ -171,7 +224,10 @@ impl BoundaryKind {
         Self::NAMES[Self::ALL.iter().position(|k| *k == self).expect("listed")]
     }
     fn parse(s: &str) -> Option<BoundaryKind> {
-        Self::NAMES.iter().position(|n| *n == s).map(|i| Self::ALL[i])
+        Self::NAMES
+            .iter()
+            .position(|n| *n == s)
+            .map(|i| Self::ALL[i])
     }
 }
 
@@ -216,11 +272,21 @@ pub struct Region {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shape {
     /// Lengths per axis (components beyond the dimension are 0).
-    Block { len: Vec3 },
-    Sphere { r: f64 },
+    Block {
+        len: Vec3,
+    },
+    Sphere {
+        r: f64,
+    },
     /// Axis along the last active axis.
-    Cylinder { r: f64, len: f64 },
-    Shell { r_in: f64, r_out: f64 },
+    Cylinder {
+        r: f64,
+        len: f64,
+    },
+    Shell {
+        r_in: f64,
+        r_out: f64,
+    },
 }
 
 /// Where a shape stands.
@@ -284,11 +350,19 @@ pub enum ProblemErrorKind {
     #[error("{0}")]
     Param(#[from] crate::params::ParamError),
     #[error("unknown {what} `{name}`{hint}")]
-    Unknown { what: &'static str, name: String, hint: String },
+    Unknown {
+        what: &'static str,
+        name: String,
+        hint: String,
+    },
     #[error("`{name}` is set twice (first at {first})")]
     Duplicate { name: String, first: Span },
     #[error("{what} \"{name}\" is defined twice (first at {first})")]
-    DuplicateBlock { what: &'static str, name: String, first: Span },
+    DuplicateBlock {
+        what: &'static str,
+        name: String,
+        first: Span,
+    },
     #[error("begin_region \"{name}\": no set_region defines this region{hint}")]
     UndefinedRegion { name: String, hint: String },
     #[error("region \"{region}\" needs `{what}`")]
@@ -308,7 +382,10 @@ pub struct ProblemError {
 }
 
 fn err<T>(span: &Span, kind: ProblemErrorKind) -> Result<T, ProblemError> {
-    Err(ProblemError { span: span.clone(), kind })
+    Err(ProblemError {
+        span: span.clone(),
+        kind,
+    })
 }
 
 fn invalid<T>(span: &Span, msg: impl Into<String>) -> Result<T, ProblemError> {
@@ -322,7 +399,13 @@ struct Seen(BTreeMap<String, Span>);
 impl Seen {
     fn first(&mut self, name: &str, span: &Span) -> Result<(), ProblemError> {
         if let Some(first) = self.0.get(name) {
-            return err(span, ProblemErrorKind::Duplicate { name: name.into(), first: first.clone() });
+            return err(
+                span,
+                ProblemErrorKind::Duplicate {
+                    name: name.into(),
+                    first: first.clone(),
+                },
+            );
         }
         self.0.insert(name.into(), span.clone());
         Ok(())
@@ -332,23 +415,38 @@ impl Seen {
 fn word(stmt: &Stmt, i: usize, what: &str) -> Result<String, ProblemError> {
     match stmt.args.get(i).map(|a| &a.value) {
         Some(Value::Ident(s)) | Some(Value::Str(s)) => Ok(s.clone()),
-        Some(v) => invalid(&stmt.args[i].span, format!("`{}` expects {what}, got {v}", stmt.name)),
-        None => invalid(&stmt.span, format!("`{}` expects {what} as argument {}", stmt.name, i + 1)),
+        Some(v) => invalid(
+            &stmt.args[i].span,
+            format!("`{}` expects {what}, got {v}", stmt.name),
+        ),
+        None => invalid(
+            &stmt.span,
+            format!("`{}` expects {what} as argument {}", stmt.name, i + 1),
+        ),
     }
 }
 
 fn number(stmt: &Stmt, i: usize, what: &str) -> Result<f64, ProblemError> {
     match stmt.args.get(i).map(|a| &a.value) {
         Some(Value::Num(x)) => Ok(*x),
-        Some(v) => invalid(&stmt.args[i].span, format!("`{}` expects {what} (a number), got {v}", stmt.name)),
-        None => invalid(&stmt.span, format!("`{}` expects {what} as argument {}", stmt.name, i + 1)),
+        Some(v) => invalid(
+            &stmt.args[i].span,
+            format!("`{}` expects {what} (a number), got {v}", stmt.name),
+        ),
+        None => invalid(
+            &stmt.span,
+            format!("`{}` expects {what} as argument {}", stmt.name, i + 1),
+        ),
     }
 }
 
 fn arg_count(stmt: &Stmt, min: usize, max: usize, syntax: &str) -> Result<(), ProblemError> {
     let n = stmt.args.len();
     if n < min || n > max {
-        return invalid(&stmt.span, format!("wrong number of arguments ({n}) for `{syntax}`"));
+        return invalid(
+            &stmt.span,
+            format!("wrong number of arguments ({n}) for `{syntax}`"),
+        );
     }
     Ok(())
 }
@@ -359,10 +457,18 @@ fn axis_of(stmt: &Stmt, dim: usize) -> Result<usize, ProblemError> {
         "x" => 0,
         "y" => 1,
         "z" => 2,
-        _ => return invalid(&stmt.args[0].span, format!("`{}`: `{a}` is not an axis (x, y or z)", stmt.name)),
+        _ => {
+            return invalid(
+                &stmt.args[0].span,
+                format!("`{}`: `{a}` is not an axis (x, y or z)", stmt.name),
+            )
+        }
     };
     if ax >= dim {
-        return invalid(&stmt.args[0].span, format!("`{}` {a}: axis beyond dimension {dim}", stmt.name));
+        return invalid(
+            &stmt.args[0].span,
+            format!("`{}` {a}: axis beyond dimension {dim}", stmt.name),
+        );
     }
     Ok(ax)
 }
@@ -371,10 +477,20 @@ fn face_of(stmt: &Stmt, dim: usize) -> Result<Face, ProblemError> {
     let s = word(stmt, 0, "a face")?;
     let Some(f) = Face::parse(&s) else {
         let hint = did_you_mean(&s, Face::NAMES);
-        return err(&stmt.args[0].span, ProblemErrorKind::Unknown { what: "face", name: s, hint });
+        return err(
+            &stmt.args[0].span,
+            ProblemErrorKind::Unknown {
+                what: "face",
+                name: s,
+                hint,
+            },
+        );
     };
     if f.axis() >= dim {
-        return invalid(&stmt.args[0].span, format!("face {s} is beyond dimension {dim}"));
+        return invalid(
+            &stmt.args[0].span,
+            format!("face {s} is beyond dimension {dim}"),
+        );
     }
     Ok(f)
 }
@@ -400,7 +516,9 @@ pub fn build_problem(deck: &Deck) -> Result<Problem, ProblemError> {
             Item::Stmt(s) => top_stmt(&mut d, s)?,
             Item::Block(b) => match b.kind {
                 BlockKind::SetRegion => region_block(&mut d, b)?,
-                BlockKind::SetMaterial | BlockKind::AddMaterial => material_block(&mut mats, &mut mat_seen, b)?,
+                BlockKind::SetMaterial | BlockKind::AddMaterial => {
+                    material_block(&mut mats, &mut mat_seen, b)?
+                }
                 BlockKind::BeginRegion => d.blocks.push(b.clone()),
             },
         }
@@ -411,7 +529,10 @@ pub fn build_problem(deck: &Deck) -> Result<Problem, ProblemError> {
 fn top_stmt(d: &mut Draft, s: &Stmt) -> Result<(), ProblemError> {
     if GLOBAL_PARAMS.iter().any(|p| p.name == s.name) {
         d.seen.first(&s.name, &s.span)?;
-        d.pr.set(s).map_err(|e| ProblemError { span: e.span_in(s), kind: e.into() })?;
+        d.pr.set(s).map_err(|e| ProblemError {
+            span: e.span_in(s),
+            kind: e.into(),
+        })?;
         d.spans.insert(s.name.clone(), s.span.clone());
         Ok(())
     } else if command_names(Context::TopLevel).any(|c| c == s.name) {
@@ -419,13 +540,27 @@ fn top_stmt(d: &mut Draft, s: &Stmt) -> Result<(), ProblemError> {
         Ok(())
     } else {
         let known = crate::script::Vocabulary::names(&crate::params::Vocab, Context::TopLevel);
-        err(&s.span, ProblemErrorKind::Unknown { what: "parameter", name: s.name.clone(), hint: did_you_mean(&s.name, &known) })
+        err(
+            &s.span,
+            ProblemErrorKind::Unknown {
+                what: "parameter",
+                name: s.name.clone(),
+                hint: did_you_mean(&s.name, &known),
+            },
+        )
     }
 }
 
 fn region_block(d: &mut Draft, b: &Block) -> Result<(), ProblemError> {
     if let Some(first) = d.regions.iter().find(|r| r.0 == b.name) {
-        return err(&b.span, ProblemErrorKind::DuplicateBlock { what: "region", name: b.name.clone(), first: first.2.clone() });
+        return err(
+            &b.span,
+            ProblemErrorKind::DuplicateBlock {
+                what: "region",
+                name: b.name.clone(),
+                first: first.2.clone(),
+            },
+        );
     }
     let mut rp = RegionParams::default();
     let mut seen = Seen::default();
@@ -433,17 +568,31 @@ fn region_block(d: &mut Draft, b: &Block) -> Result<(), ProblemError> {
     for s in &b.body {
         let name = canonical(&s.name);
         seen.first(name, &s.span)?;
-        rp.set(s).map_err(|e| ProblemError { span: e.span_in(s), kind: e.into() })?;
+        rp.set(s).map_err(|e| ProblemError {
+            span: e.span_in(s),
+            kind: e.into(),
+        })?;
         spans.insert(name.to_string(), s.span.clone());
     }
     d.regions.push((b.name.clone(), rp, b.span.clone(), spans));
     Ok(())
 }
 
-fn material_block(mats: &mut MaterialTable, seen_blocks: &mut BTreeMap<String, Span>, b: &Block) -> Result<(), ProblemError> {
+fn material_block(
+    mats: &mut MaterialTable,
+    seen_blocks: &mut BTreeMap<String, Span>,
+    b: &Block,
+) -> Result<(), ProblemError> {
     let key = format!("{:?}/{}", b.kind, b.name);
     if let Some(first) = seen_blocks.get(&key) {
-        return err(&b.span, ProblemErrorKind::DuplicateBlock { what: "material block", name: b.name.clone(), first: first.clone() });
+        return err(
+            &b.span,
+            ProblemErrorKind::DuplicateBlock {
+                what: "material block",
+                name: b.name.clone(),
+                first: first.clone(),
+            },
+        );
     }
     seen_blocks.insert(key, b.span.clone());
     let idx = match (b.kind, mats.find(&b.name)) {
@@ -451,15 +600,38 @@ fn material_block(mats: &mut MaterialTable, seen_blocks: &mut BTreeMap<String, S
         (BlockKind::SetMaterial, None) => {
             let names: Vec<&str> = mats.materials.iter().map(|m| m.name.as_str()).collect();
             let hint = did_you_mean(&b.name, &names);
-            return err(&b.span, ProblemErrorKind::Unknown { what: "material", name: b.name.clone(), hint });
+            return err(
+                &b.span,
+                ProblemErrorKind::Unknown {
+                    what: "material",
+                    name: b.name.clone(),
+                    hint,
+                },
+            );
         }
-        (_, Some(_)) => return invalid(&b.span, format!("add_material \"{}\": the material already exists (use set_material)", b.name)),
+        (_, Some(_)) => {
+            return invalid(
+                &b.span,
+                format!(
+                    "add_material \"{}\": the material already exists (use set_material)",
+                    b.name
+                ),
+            )
+        }
         (_, None) => {
             if mats.materials.len() - mats.n_builtin >= MAX_ADDED {
-                return invalid(&b.span, format!("add_material: at most {MAX_ADDED} materials may be added"));
+                return invalid(
+                    &b.span,
+                    format!("add_material: at most {MAX_ADDED} materials may be added"),
+                );
             }
             let number = mats.materials.len() + 1;
-            mats.materials.push(Material { name: b.name.clone(), number, description: "added".into(), ..Default::default() });
+            mats.materials.push(Material {
+                name: b.name.clone(),
+                number,
+                description: "added".into(),
+                ..Default::default()
+            });
             mats.materials.len() - 1
         }
     };
@@ -471,7 +643,14 @@ fn material_block(mats: &mut MaterialTable, seen_blocks: &mut BTreeMap<String, S
         if !mats.materials[idx].set(&s.name, x) {
             let names: Vec<&str> = MATERIAL_FIELDS.iter().map(|f| f.0).collect();
             let hint = did_you_mean(&s.name, &names);
-            return err(&s.span, ProblemErrorKind::Unknown { what: "material constant", name: s.name.clone(), hint });
+            return err(
+                &s.span,
+                ProblemErrorKind::Unknown {
+                    what: "material constant",
+                    name: s.name.clone(),
+                    hint,
+                },
+            );
         }
     }
     Ok(())
@@ -513,10 +692,26 @@ fn commands(cmds: &[Stmt], dim: usize) -> Result<Cmds, ProblemError> {
                 let t = word(s, 1, "a boundary type")?;
                 let Some(kind) = BoundaryKind::parse(&t) else {
                     let hint = did_you_mean(&t, BoundaryKind::NAMES);
-                    return err(&s.args[1].span, ProblemErrorKind::Unknown { what: "boundary type", name: t, hint });
+                    return err(
+                        &s.args[1].span,
+                        ProblemErrorKind::Unknown {
+                            what: "boundary type",
+                            name: t,
+                            hint,
+                        },
+                    );
                 };
-                let position = if s.args.len() == 3 { Some(number(s, 2, "the position")?) } else { None };
-                c.boundaries.push(BoundarySpec { face, kind, position, span: s.span.clone() });
+                let position = if s.args.len() == 3 {
+                    Some(number(s, 2, "the position")?)
+                } else {
+                    None
+                };
+                c.boundaries.push(BoundarySpec {
+                    face,
+                    kind,
+                    position,
+                    span: s.span.clone(),
+                });
             }
             "per_offset" => {
                 arg_count(s, 2, 2, "per_offset FACE VALUE")?;
@@ -544,9 +739,16 @@ fn commands(cmds: &[Stmt], dim: usize) -> Result<Cmds, ProblemError> {
                 let label = word(s, 1, "a label")?;
                 let factor = number(s, 2, "the factor")?;
                 if factor <= 0.0 || !factor.is_finite() {
-                    return invalid(&s.args[2].span, format!("set_units: factor {factor} must be > 0"));
+                    return invalid(
+                        &s.args[2].span,
+                        format!("set_units: factor {factor} must be > 0"),
+                    );
                 }
-                c.units.push(UnitSpec { quantity, label, factor });
+                c.units.push(UnitSpec {
+                    quantity,
+                    label,
+                    factor,
+                });
             }
             "plot_var" => {
                 arg_count(s, 1, 1, "plot_var NAME")?;
@@ -557,9 +759,20 @@ fn commands(cmds: &[Stmt], dim: usize) -> Result<Cmds, ProblemError> {
             other => unreachable!("command `{other}` is in COMMANDS but has no meaning"),
         }
     }
-    if let Some(b) = c.boundaries.iter().find(|b| b.kind == BoundaryKind::Periodic) {
+    if let Some(b) = c
+        .boundaries
+        .iter()
+        .find(|b| b.kind == BoundaryKind::Periodic)
+    {
         if !c.per_offsets.iter().any(|(f, _)| *f == b.face) {
-            return invalid(&b.span, format!("periodic boundary {} needs `per_offset {} VALUE`", b.face.name(), b.face.name()));
+            return invalid(
+                &b.span,
+                format!(
+                    "periodic boundary {} needs `per_offset {} VALUE`",
+                    b.face.name(),
+                    b.face.name()
+                ),
+            );
         }
     }
     Ok(c)
@@ -568,10 +781,19 @@ fn commands(cmds: &[Stmt], dim: usize) -> Result<Cmds, ProblemError> {
 fn check_params(pr: &Params, spans: &BTreeMap<String, Span>) -> Result<(), ProblemError> {
     let at = |name: &str| spans.get(name).cloned().unwrap_or_else(Span::builtin);
     if pr.cylindrical && pr.dimension == 3 {
-        return invalid(&at("cylindrical"), "cylindrical geometry needs dimension 1 or 2");
+        return invalid(
+            &at("cylindrical"),
+            "cylindrical geometry needs dimension 1 or 2",
+        );
     }
     if pr.debug_part > 0 && pr.nparticles > 0 && pr.debug_part > pr.nparticles {
-        return invalid(&at("debug_part"), format!("debug_part {} exceeds nparticles {}", pr.debug_part, pr.nparticles));
+        return invalid(
+            &at("debug_part"),
+            format!(
+                "debug_part {} exceeds nparticles {}",
+                pr.debug_part, pr.nparticles
+            ),
+        );
     }
     Ok(())
 }
@@ -583,13 +805,32 @@ fn resolve_region(
     pr: &Params,
 ) -> Result<Region, ProblemError> {
     let at = |p: &str| spans.get(p).cloned().unwrap_or_else(|| span.clone());
-    let missing = |what: &str| err(span, ProblemErrorKind::Missing { region: name.clone(), what: what.into() });
-    let Some(mat_name) = &rp.material else { return missing("material") };
-    let Some(eos_name) = &rp.eos else { return missing("eos") };
+    let missing = |what: &str| {
+        err(
+            span,
+            ProblemErrorKind::Missing {
+                region: name.clone(),
+                what: what.into(),
+            },
+        )
+    };
+    let Some(mat_name) = &rp.material else {
+        return missing("material");
+    };
+    let Some(eos_name) = &rp.eos else {
+        return missing("eos");
+    };
     let Some(material) = mats.find(mat_name) else {
         let names: Vec<&str> = mats.materials.iter().map(|m| m.name.as_str()).collect();
         let hint = did_you_mean(mat_name, &names);
-        return err(&at("material"), ProblemErrorKind::Unknown { what: "material", name: mat_name.clone(), hint });
+        return err(
+            &at("material"),
+            ProblemErrorKind::Unknown {
+                what: "material",
+                name: mat_name.clone(),
+                hint,
+            },
+        );
     };
     let m = mats.get(material);
     let density = match (rp.density, rp.porosity) {
@@ -599,20 +840,35 @@ fn resolve_region(
         _ => return missing(&format!("density (material {mat_name} has no rho_0)")),
     };
     if eos_name == "jwl" && jwl.is_none() {
-        return invalid(&at("eos"), format!("region \"{name}\": eos jwl needs `set_jwl w A B R1 R2`"));
+        return invalid(
+            &at("eos"),
+            format!("region \"{name}\": eos jwl needs `set_jwl w A B R1 R2`"),
+        );
     }
     if let Some(jc) = &rp.jc_params {
         if jc.len() == 2 {
-            return invalid(&at("jc_params"), "jc_params takes n, or A B n (got 2 numbers)");
+            return invalid(
+                &at("jc_params"),
+                "jc_params takes n, or A B n (got 2 numbers)",
+            );
         }
     }
-    for (p, needs) in [("vary_density", rp.vary_density.is_some()), ("vary_temp", rp.vary_temp.is_some())] {
+    for (p, needs) in [
+        ("vary_density", rp.vary_density.is_some()),
+        ("vary_temp", rp.vary_temp.is_some()),
+    ] {
         if needs && !pr.eos_test {
-            return invalid(&at(p), format!("`{p}` is only meaningful with eos_test (§3.6)"));
+            return invalid(
+                &at(p),
+                format!("`{p}` is only meaningful with eos_test (§3.6)"),
+            );
         }
     }
     if rp.vary_temp.is_some() && pr.dimension < 2 {
-        return invalid(&at("vary_temp"), "vary_temp spreads along y: it needs dimension >= 2");
+        return invalid(
+            &at("vary_temp"),
+            "vary_temp spreads along y: it needs dimension >= 2",
+        );
     }
     let eos_opts = EosOptions {
         gamma: rp.gamma,
@@ -627,10 +883,16 @@ fn resolve_region(
         jwl: if eos_name == "jwl" { jwl } else { None },
         cv: rp.cv,
     };
-    let eos: Arc<dyn Eos> = Arc::from(
-        make_eos(eos_name, m, &eos_opts)
-            .map_err(|e| ProblemError { span: at("eos"), kind: ProblemErrorKind::Eos { region: name.clone(), msg: e.to_string() } })?,
-    );
+    // Arc::from accepts a Box or an Arc, whichever the real make_eos returns.
+    #[allow(clippy::useless_conversion)]
+    let eos: Arc<dyn Eos> =
+        Arc::from(make_eos(eos_name, m, &eos_opts).map_err(|e| ProblemError {
+            span: at("eos"),
+            kind: ProblemErrorKind::Eos {
+                region: name.clone(),
+                msg: e.to_string(),
+            },
+        })?);
     Ok(Region {
         name: name.clone(),
         params: rp.clone(),
@@ -653,25 +915,48 @@ static BUILD_SETTINGS: &[ParamSpec] = &[
     bs("origin", Kind::Vec3, None, None),
     bs("center", Kind::Vec3, None, None),
     bs("offset", Kind::Vec3, None, None),
-    bs("perturb", Kind::Real, Some(Bound::Incl(0.0)), Some(Bound::Excl(0.5))),
+    bs(
+        "perturb",
+        Kind::Real,
+        Some(Bound::Incl(0.0)),
+        Some(Bound::Excl(0.5)),
+    ),
     bs("seed", Kind::Int, None, None),
     bs("velocity", Kind::Vec3, None, None),
 ];
 
 const fn bs(name: &'static str, kind: Kind, min: Option<Bound>, max: Option<Bound>) -> ParamSpec {
-    ParamSpec { name, kind, default: "", unit: "", min, max, section: "§4", doc: "" }
+    ParamSpec {
+        name,
+        kind,
+        default: "",
+        unit: "",
+        min,
+        max,
+        section: "§4",
+        doc: "",
+    }
 }
 
 fn setting<T: ParamValue>(s: &Stmt) -> Result<T, ProblemError> {
-    let spec = BUILD_SETTINGS.iter().find(|p| p.name == s.name).expect("build setting");
-    T::parse(spec, &s.args).map_err(|e| ProblemError { span: e.span_in(s), kind: e.into() })
+    let spec = BUILD_SETTINGS
+        .iter()
+        .find(|p| p.name == s.name)
+        .expect("build setting");
+    T::parse(spec, &s.args).map_err(|e| ProblemError {
+        span: e.span_in(s),
+        kind: e.into(),
+    })
 }
 
 fn positive(s: &Stmt, a: &Arg, what: &str) -> Result<f64, ProblemError> {
     match a.value {
         Value::Num(x) if x > 0.0 && x.is_finite() => Ok(x),
         Value::Num(x) => invalid(&a.span, format!("`{}`: {what} {x} must be > 0", s.name)),
-        ref v => invalid(&a.span, format!("`{}` expects {what} (a number), got {v}", s.name)),
+        ref v => invalid(
+            &a.span,
+            format!("`{}` expects {what} (a number), got {v}", s.name),
+        ),
     }
 }
 
@@ -692,14 +977,22 @@ fn shape_of(s: &Stmt, dim: usize) -> Result<Shape, ProblemError> {
         }
         "do_sphere" => {
             arg_count(s, 1, 1, "do_sphere R")?;
-            Ok(Shape::Sphere { r: positive(s, &s.args[0], "radius")? })
+            Ok(Shape::Sphere {
+                r: positive(s, &s.args[0], "radius")?,
+            })
         }
         "do_cylinder" => {
             arg_count(s, 2, 2, "do_cylinder R L")?;
             if dim == 1 {
-                return invalid(&s.span, "do_cylinder needs dimension 2 or 3 (use do_block in 1D)");
+                return invalid(
+                    &s.span,
+                    "do_cylinder needs dimension 2 or 3 (use do_block in 1D)",
+                );
             }
-            Ok(Shape::Cylinder { r: positive(s, &s.args[0], "radius")?, len: positive(s, &s.args[1], "length")? })
+            Ok(Shape::Cylinder {
+                r: positive(s, &s.args[0], "radius")?,
+                len: positive(s, &s.args[1], "length")?,
+            })
         }
         "do_shell" => {
             arg_count(s, 2, 2, "do_shell R_IN R_OUT")?;
@@ -709,7 +1002,10 @@ fn shape_of(s: &Stmt, dim: usize) -> Result<Shape, ProblemError> {
             };
             let r_out = positive(s, &s.args[1], "outer radius")?;
             if r_out <= r_in {
-                return invalid(&s.args[1].span, format!("do_shell: R_OUT {r_out} must exceed R_IN {r_in}"));
+                return invalid(
+                    &s.args[1].span,
+                    format!("do_shell: R_OUT {r_out} must exceed R_IN {r_in}"),
+                );
             }
             Ok(Shape::Shell { r_in, r_out })
         }
@@ -746,11 +1042,18 @@ fn build_block(b: &Block, region: usize, dim: usize) -> Result<Vec<Build>, Probl
             "n" => t.n = Some(setting(s)?),
             "origin" | "center" => {
                 if let Some(first) = &origin_span {
-                    return invalid(&s.span, format!("give origin or center, not both (the other is at {first})"));
+                    return invalid(
+                        &s.span,
+                        format!("give origin or center, not both (the other is at {first})"),
+                    );
                 }
                 origin_span = Some(s.span.clone());
                 let v: Vec3 = setting(s)?;
-                t.placement = if s.name == "origin" { Placement::Origin(v) } else { Placement::Center(v) };
+                t.placement = if s.name == "origin" {
+                    Placement::Origin(v)
+                } else {
+                    Placement::Center(v)
+                };
             }
             "offset" => t.offset = setting(s)?,
             "perturb" => t.perturb = Some(setting(s)?),
@@ -759,17 +1062,34 @@ fn build_block(b: &Block, region: usize, dim: usize) -> Result<Vec<Build>, Probl
             _ => {
                 let names: Vec<&str> = command_names(Context::Build).collect();
                 let hint = did_you_mean(&s.name, &names);
-                return err(&s.span, ProblemErrorKind::Unknown { what: "geometry command", name: s.name.clone(), hint });
+                return err(
+                    &s.span,
+                    ProblemErrorKind::Unknown {
+                        what: "geometry command",
+                        name: s.name.clone(),
+                        hint,
+                    },
+                );
             }
         }
     }
     if let (Some(_), Some(_)) = (t.spacing, t.n) {
-        return invalid(&b.span, format!("begin_region \"{}\": give spacing or n, not both", b.name));
+        return invalid(
+            &b.span,
+            format!("begin_region \"{}\": give spacing or n, not both", b.name),
+        );
     }
     if shapes.is_empty() {
         return invalid(&b.span, format!("begin_region \"{}\" builds nothing (no do_block, do_sphere, do_cylinder or do_shell)", b.name));
     }
-    Ok(shapes.into_iter().map(|(shape, span)| Build { shape, span, ..t.clone() }).collect())
+    Ok(shapes
+        .into_iter()
+        .map(|(shape, span)| Build {
+            shape,
+            span,
+            ..t.clone()
+        })
+        .collect())
 }
 
 fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
@@ -781,8 +1101,16 @@ fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
     }
     let dim = pr.dimension as usize;
     let c = commands(&d.commands, dim)?;
-    let regions = d.regions.iter().map(|r| resolve_region(r, &mats, c.jwl, &pr)).collect::<Result<Vec<_>, _>>()?;
-    if let [_, second, ..] = &regions.iter().filter(|r| r.eos.name() == "jwl").collect::<Vec<_>>()[..] {
+    let regions = d
+        .regions
+        .iter()
+        .map(|r| resolve_region(r, &mats, c.jwl, &pr))
+        .collect::<Result<Vec<_>, _>>()?;
+    if let [_, second, ..] = &regions
+        .iter()
+        .filter(|r| r.eos.name() == "jwl")
+        .collect::<Vec<_>>()[..]
+    {
         return invalid(&second.span, "only one region may use the jwl eos (§3.4)");
     }
     let mut spans = d.spans;
@@ -795,7 +1123,13 @@ fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
     for b in &d.blocks {
         let Some(ri) = regions.iter().position(|r| r.name == b.name) else {
             let names: Vec<&str> = regions.iter().map(|r| r.name.as_str()).collect();
-            return err(&b.span, ProblemErrorKind::UndefinedRegion { name: b.name.clone(), hint: did_you_mean(&b.name, &names) });
+            return err(
+                &b.span,
+                ProblemErrorKind::UndefinedRegion {
+                    name: b.name.clone(),
+                    hint: did_you_mean(&b.name, &names),
+                },
+            );
         };
         builds.extend(build_block(b, ri, dim)?);
     }
@@ -803,7 +1137,10 @@ fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
         .iter()
         .enumerate()
         .filter(|(i, _)| !builds.iter().any(|b| b.region == *i))
-        .map(|(_, r)| ProblemWarning { span: r.span.clone(), message: format!("region \"{}\" is never built", r.name) })
+        .map(|(_, r)| ProblemWarning {
+            span: r.span.clone(),
+            message: format!("region \"{}\" is never built", r.name),
+        })
         .collect();
     Ok(Problem {
         params: pr,
@@ -837,13 +1174,20 @@ pub enum LoadError {
 }
 
 /// Parse and validate a deck file (`inputs_dir`: where `read_file` also looks).
-pub fn load(path: &std::path::Path, inputs_dir: Option<&std::path::Path>) -> Result<Problem, LoadError> {
+pub fn load(
+    path: &std::path::Path,
+    inputs_dir: Option<&std::path::Path>,
+) -> Result<Problem, LoadError> {
     let deck = crate::script::parse_file(path, inputs_dir, &crate::params::Vocab)?;
     Ok(build_problem(&deck)?)
 }
 
 /// Parse and validate deck text (`name` appears in messages).
-pub fn load_str(text: &str, name: &str, inputs_dir: Option<&std::path::Path>) -> Result<Problem, LoadError> {
+pub fn load_str(
+    text: &str,
+    name: &str,
+    inputs_dir: Option<&std::path::Path>,
+) -> Result<Problem, LoadError> {
     let deck = crate::script::parse_str(text, name, None, inputs_dir, &crate::params::Vocab)?;
     Ok(build_problem(&deck)?)
 }

@@ -24,7 +24,9 @@ use crate::script::Span;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SetupError {
-    #[error("the particle spacing is undetermined: set dx, or nparticles (the builds then fill it)")]
+    #[error(
+        "the particle spacing is undetermined: set dx, or nparticles (the builds then fill it)"
+    )]
     NoResolution,
     #[error("the setup makes {made} particles, more than nparticles = {capacity}; raise nparticles or set dx")]
     Capacity { made: usize, capacity: usize },
@@ -59,10 +61,23 @@ impl SetupSummary {
 
 impl fmt::Display for SetupSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "Setup: N={} (capacity {}), dimension {}", self.count(), self.capacity, self.dimension)?;
+        writeln!(
+            f,
+            "Setup: N={} (capacity {}), dimension {}",
+            self.count(),
+            self.capacity,
+            self.dimension
+        )?;
         writeln!(f, "  reg  name                  particles        mass (g)")?;
         for (i, r) in self.regions.iter().enumerate() {
-            writeln!(f, "  {:>3}  {:<20} {:>10}  {:>14.6e}", i + 1, r.name, r.count, r.mass)?;
+            writeln!(
+                f,
+                "  {:>3}  {:<20} {:>10}  {:>14.6e}",
+                i + 1,
+                r.name,
+                r.count,
+                r.mass
+            )?;
         }
         writeln!(f, "  total mass TM={:.6e} g", self.total_mass)?;
         write!(f, "  h range {:.6e} .. {:.6e} cm", self.h_min, self.h_max)
@@ -89,10 +104,23 @@ impl SplitMix64 {
 /// A shape placed in space.
 #[derive(Debug, Clone, Copy)]
 enum Geom {
-    Box { lo: Vec3, hi: Vec3 },
-    Ball { c: Vec3, r_in: f64, r_out: f64 },
+    Box {
+        lo: Vec3,
+        hi: Vec3,
+    },
+    Ball {
+        c: Vec3,
+        r_in: f64,
+        r_out: f64,
+    },
     /// Radial centre `c` (its axis component unused), axis `ax` from `a0` to `a1`.
-    Cyl { c: Vec3, r: f64, ax: usize, a0: f64, a1: f64 },
+    Cyl {
+        c: Vec3,
+        r: f64,
+        ax: usize,
+        a0: f64,
+        a1: f64,
+    },
 }
 
 fn geom(b: &Build, dim: usize) -> Geom {
@@ -109,12 +137,22 @@ fn geom(b: &Build, dim: usize) -> Geom {
             }
             Geom::Box { lo, hi: lo + len }
         }
-        Shape::Sphere { r } => Geom::Ball { c: at, r_in: 0.0, r_out: r },
+        Shape::Sphere { r } => Geom::Ball {
+            c: at,
+            r_in: 0.0,
+            r_out: r,
+        },
         Shape::Shell { r_in, r_out } => Geom::Ball { c: at, r_in, r_out },
         Shape::Cylinder { r, len } => {
             let ax = dim - 1;
             let a0 = if centred { at[ax] - len / 2.0 } else { at[ax] };
-            Geom::Cyl { c: at, r, ax, a0, a1: a0 + len }
+            Geom::Cyl {
+                c: at,
+                r,
+                ax,
+                a0,
+                a1: a0 + len,
+            }
         }
     }
 }
@@ -128,7 +166,11 @@ impl Geom {
                 r >= r_in && r <= r_out
             }
             Geom::Cyl { c, r, ax, a0, a1 } => {
-                let rr = (0..dim).filter(|&i| i != ax).map(|i| (x[i] - c[i]).powi(2)).sum::<f64>().sqrt();
+                let rr = (0..dim)
+                    .filter(|&i| i != ax)
+                    .map(|i| (x[i] - c[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
                 rr <= r && x[ax] >= a0 && x[ax] <= a1
             }
         }
@@ -204,9 +246,19 @@ fn lattices(g: &Geom, dim: usize, s: f64) -> Vec<Vec<(Vec<f64>, f64)>> {
             vec![exact_axis(c.x - r_out, c.x - r_in, s)],
             vec![exact_axis(c.x + r_in, c.x + r_out, s)],
         ],
-        Geom::Ball { c, r_out, .. } => vec![(0..dim).map(|i| centred_axis(c[i], r_out, s)).collect()],
+        Geom::Ball { c, r_out, .. } => {
+            vec![(0..dim).map(|i| centred_axis(c[i], r_out, s)).collect()]
+        }
         Geom::Cyl { c, r, ax, a0, a1 } => {
-            vec![(0..dim).map(|i| if i == ax { exact_axis(a0, a1, s) } else { centred_axis(c[i], r, s) }).collect()]
+            vec![(0..dim)
+                .map(|i| {
+                    if i == ax {
+                        exact_axis(a0, a1, s)
+                    } else {
+                        centred_axis(c[i], r, s)
+                    }
+                })
+                .collect()]
         }
     }
 }
@@ -241,7 +293,12 @@ fn points(g: &Geom, dim: usize, s: f64) -> Vec<(Vec3, Vec3)> {
 
 fn base_dx(pr: &Problem, geoms: &[Geom]) -> Result<Option<f64>, SetupError> {
     let p = &pr.params;
-    let needs: Vec<(&Build, &Geom)> = pr.builds.iter().zip(geoms).filter(|(b, _)| b.spacing.is_none() && b.n.is_none()).collect();
+    let needs: Vec<(&Build, &Geom)> = pr
+        .builds
+        .iter()
+        .zip(geoms)
+        .filter(|(b, _)| b.spacing.is_none() && b.n.is_none())
+        .collect();
     if needs.is_empty() {
         return Ok(None);
     }
@@ -252,9 +309,15 @@ fn base_dx(pr: &Problem, geoms: &[Geom]) -> Result<Option<f64>, SetupError> {
         return Err(SetupError::NoResolution);
     }
     let dim = p.dimension as usize;
-    let total: f64 = needs.iter().map(|(b, g)| g.kept_volume(dim, &pr.symmetry) * b.part_mult.powi(dim as i32)).sum();
+    let total: f64 = needs
+        .iter()
+        .map(|(b, g)| g.kept_volume(dim, &pr.symmetry) * b.part_mult.powi(dim as i32))
+        .sum();
     Ok(Some((total / p.nparticles as f64).powf(1.0 / dim as f64)))
 }
+
+/// One particle before it enters the store: x, v, m, h, rho, T, region, material.
+type Made = (Vec3, Vec3, f64, f64, f64, f64, u32, u32);
 
 /// Fill the particle store from the builds, in build order; pnum 1..N.
 pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupError> {
@@ -262,7 +325,7 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
     let dim = p.dimension as usize;
     let geoms: Vec<Geom> = pr.builds.iter().map(|b| geom(b, dim)).collect();
     let dx = base_dx(pr, &geoms)?;
-    let mut made: Vec<(Vec3, Vec3, f64, f64, f64, f64, u32, u32)> = Vec::new();
+    let mut made: Vec<Made> = Vec::new();
     for (bi, (b, g)) in pr.builds.iter().zip(&geoms).enumerate() {
         let s = match (b.spacing, b.n, dx) {
             (Some(s), _, _) => s,
@@ -274,7 +337,11 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
         let seed = b.seed.unwrap_or(p.seed) as u64;
         let mut rng = SplitMix64(seed ^ (bi as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
         // §3.6: eos_test sets the perturbation size to 0.
-        let amp = if p.eos_test { 0.0 } else { b.perturb.unwrap_or(p.perturb) };
+        let amp = if p.eos_test {
+            0.0
+        } else {
+            b.perturb.unwrap_or(p.perturb)
+        };
         let kept = |x: &Vec3| (0..dim).all(|i| !pr.symmetry[i] || x[i] >= 0.0);
         let before = made.len();
         let (x0, x1) = g.range(0);
@@ -292,23 +359,47 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
                 Some(r) if p.eos_test => lerp(r, (x.y - y0) / (y1 - y0)),
                 _ => reg.temp,
             };
-            let xp = perturbed(x, cell, amp, dim, &mut rng, |y| g.contains(y, dim) && kept(y));
+            let xp = perturbed(x, cell, amp, dim, &mut rng, |y| {
+                g.contains(y, dim) && kept(y)
+            });
             let vol: f64 = (0..dim).map(|i| cell[i]).product();
             let h = p.h_inp * (0..dim).map(|i| cell[i]).fold(0.0, f64::max);
             let v = b.velocity.unwrap_or(reg.velocity);
-            made.push((xp, v, rho * vol, h, rho, temp, b.region as u32, reg.material as u32));
+            made.push((
+                xp,
+                v,
+                rho * vol,
+                h,
+                rho,
+                temp,
+                b.region as u32,
+                reg.material as u32,
+            ));
         }
         if made.len() == before {
-            return Err(SetupError::Empty { span: b.span.clone(), spacing: s });
+            return Err(SetupError::Empty {
+                span: b.span.clone(),
+                spacing: s,
+            });
         }
     }
     let capacity = p.nparticles.max(0) as usize;
     if capacity > 0 && made.len() > capacity {
-        return Err(SetupError::Capacity { made: made.len(), capacity });
+        return Err(SetupError::Capacity {
+            made: made.len(),
+            capacity,
+        });
     }
     let mut parts = Particles::with_capacity(capacity.max(made.len()));
-    let mut regions: Vec<RegionSummary> =
-        pr.regions.iter().map(|r| RegionSummary { name: r.name.clone(), count: 0, mass: 0.0 }).collect();
+    let mut regions: Vec<RegionSummary> = pr
+        .regions
+        .iter()
+        .map(|r| RegionSummary {
+            name: r.name.clone(),
+            count: 0,
+            mass: 0.0,
+        })
+        .collect();
     let (mut h_min, mut h_max) = (f64::INFINITY, 0.0f64);
     for (x, v, m, h, rho, t, reg, mat) in made {
         parts.push(x, v, m, h, rho, t, reg, mat);
@@ -320,13 +411,27 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
     if parts.is_empty() {
         h_min = 0.0;
     }
-    let summary = SetupSummary { total_mass: parts.total_mass(), regions, h_min, h_max, capacity, dimension: dim };
+    let summary = SetupSummary {
+        total_mass: parts.total_mass(),
+        regions,
+        h_min,
+        h_max,
+        capacity,
+        dimension: dim,
+    };
     Ok((parts, summary))
 }
 
 /// Displace `x` uniformly within ±amp·cell per active axis; redraw (a few
 /// times, deterministically) if that leaves the build, else keep `x`.
-fn perturbed(x: Vec3, cell: Vec3, amp: f64, dim: usize, rng: &mut SplitMix64, inside: impl Fn(&Vec3) -> bool) -> Vec3 {
+fn perturbed(
+    x: Vec3,
+    cell: Vec3,
+    amp: f64,
+    dim: usize,
+    rng: &mut SplitMix64,
+    inside: impl Fn(&Vec3) -> bool,
+) -> Vec3 {
     const TRIES: usize = 8;
     if amp == 0.0 {
         return x;

@@ -25,12 +25,24 @@ fn every_table_name_is_unique_and_documented() {
         names.dedup();
         assert_eq!(names.len(), n, "duplicate parameter name");
         for s in table {
-            assert!(!s.doc.is_empty() && s.section.starts_with('§'), "{} lacks doc or section", s.name);
+            assert!(
+                !s.doc.is_empty() && s.section.starts_with('§'),
+                "{} lacks doc or section",
+                s.name
+            );
         }
     }
     for c in COMMANDS {
-        assert!(!c.doc.is_empty() && c.section.starts_with('§'), "{} lacks doc or section", c.name);
+        assert!(
+            !c.doc.is_empty() && c.section.starts_with('§'),
+            "{} lacks doc or section",
+            c.name
+        );
         let top = c.context == sphc::script::Context::TopLevel;
-        assert!(!(top && GLOBAL_PARAMS.iter().any(|s| s.name == c.name)), "{} is both", c.name);
+        assert!(
+            !(top && GLOBAL_PARAMS.iter().any(|s| s.name == c.name)),
+            "{} is both",
+            c.name
+        );
     }
 }

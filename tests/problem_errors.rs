@@ -17,22 +17,37 @@ fn assert_msg(text: &str, at: &str, words: &[&str]) {
     }
 }
 
-const REGION: &str = "set_region gas\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\nend_region\n";
+const REGION: &str =
+    "set_region gas\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\nend_region\n";
 
 #[test]
 fn unknown_parameter_suggests() {
     // (`dimenson = 2` would define a user variable: the script layer's rule)
     assert_msg("dimenson 2\n", "t.inp:1:1", &["dimenson", "dimension"]);
-    assert_msg("set_region a\n densty = 2\nend_region\n", "t.inp:2:2", &["densty", "density"]);
+    assert_msg(
+        "set_region a\n densty = 2\nend_region\n",
+        "t.inp:2:2",
+        &["densty", "density"],
+    );
 }
 
 #[test]
 fn unknown_statement_in_a_built_deck_suggests() {
     use sphc::script::{Deck, Item, Span, Stmt};
     let span = Span::new("d.inp".into(), 3, 5);
-    let deck = Deck { items: vec![Item::Stmt(Stmt { name: "max_tme".into(), span, assign: true, args: vec![] })] };
+    let deck = Deck {
+        items: vec![Item::Stmt(Stmt {
+            name: "max_tme".into(),
+            span,
+            assign: true,
+            args: vec![],
+        })],
+    };
     let m = sphc::problem::build_problem(&deck).unwrap_err().to_string();
-    assert!(m.starts_with("d.inp:3:5: unknown parameter `max_tme`") && m.contains("`max_time`"), "{m}");
+    assert!(
+        m.starts_with("d.inp:3:5: unknown parameter `max_tme`") && m.contains("`max_time`"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -49,20 +64,36 @@ fn err_tol_must_be_positive() {
 
 #[test]
 fn string_where_number_expected() {
-    assert_msg("max_time = \"soon\"\n", "t.inp:1:12", &["a number", "string"]);
+    assert_msg(
+        "max_time = \"soon\"\n",
+        "t.inp:1:12",
+        &["a number", "string"],
+    );
 }
 
 #[test]
 fn duplicate_parameter_names_both_lines() {
-    assert_msg("max_time = 1e-6\nmax_time = 2e-6\n", "t.inp:2:1", &["twice", "t.inp:1:1"]);
+    assert_msg(
+        "max_time = 1e-6\nmax_time = 2e-6\n",
+        "t.inp:2:1",
+        &["twice", "t.inp:1:1"],
+    );
     let d = "set_region gas\n material pg\n material pg\nend_region\n";
     assert_msg(d, "t.inp:3:2", &["material", "twice", "t.inp:2:2"]);
 }
 
 #[test]
 fn non_positive_density_and_temperature() {
-    assert_msg("set_region gas\n density = -1\nend_region\n", "t.inp:2:12", &["density", "out of range"]);
-    assert_msg("set_region gas\n temp = 0\nend_region\n", "t.inp:2:9", &["temp", "out of range"]);
+    assert_msg(
+        "set_region gas\n density = -1\nend_region\n",
+        "t.inp:2:12",
+        &["density", "out of range"],
+    );
+    assert_msg(
+        "set_region gas\n temp = 0\nend_region\n",
+        "t.inp:2:9",
+        &["temp", "out of range"],
+    );
 }
 
 #[test]
@@ -74,9 +105,21 @@ fn begin_region_of_undefined_region() {
 #[test]
 fn wrong_number_of_arguments() {
     let d = format!("{REGION}begin_region gas\n do_sphere 1 2\n");
-    assert_msg(&d, "t.inp:9:2", &["wrong number of arguments", "do_sphere R"]);
-    assert_msg("boundary xmin\n", "t.inp:1:1", &["wrong number", "boundary FACE TYPE"]);
-    assert_msg("set_region gas\n vary_temp 1\nend_region\n", "t.inp:2:2", &["vary_temp", "2 numbers"]);
+    assert_msg(
+        &d,
+        "t.inp:9:2",
+        &["wrong number of arguments", "do_sphere R"],
+    );
+    assert_msg(
+        "boundary xmin\n",
+        "t.inp:1:1",
+        &["wrong number", "boundary FACE TYPE"],
+    );
+    assert_msg(
+        "set_region gas\n vary_temp 1\nend_region\n",
+        "t.inp:2:2",
+        &["vary_temp", "2 numbers"],
+    );
 }
 
 #[test]
@@ -89,14 +132,30 @@ fn unknown_material_and_eos_suggest() {
 
 #[test]
 fn missing_material_or_eos() {
-    assert_msg("set_region a\n eos pg\nend_region\n", "t.inp:1:1", &["region \"a\"", "material"]);
-    assert_msg("set_region a\n material pg\nend_region\n", "t.inp:1:1", &["eos"]);
+    assert_msg(
+        "set_region a\n eos pg\nend_region\n",
+        "t.inp:1:1",
+        &["region \"a\"", "material"],
+    );
+    assert_msg(
+        "set_region a\n material pg\nend_region\n",
+        "t.inp:1:1",
+        &["eos"],
+    );
 }
 
 #[test]
 fn boundary_and_symmetry_checks() {
-    assert_msg("boundary xmin bounce\n", "t.inp:1:15", &["bounce", "boundary type"]);
-    assert_msg("dimension = 1\nsymmetry y\n", "t.inp:2:10", &["beyond dimension 1"]);
+    assert_msg(
+        "boundary xmin bounce\n",
+        "t.inp:1:15",
+        &["bounce", "boundary type"],
+    );
+    assert_msg(
+        "dimension = 1\nsymmetry y\n",
+        "t.inp:2:10",
+        &["beyond dimension 1"],
+    );
     assert_msg("boundary xmin periodic\n", "t.inp:1:1", &["per_offset"]);
 }
 
@@ -122,7 +181,11 @@ fn vary_density_needs_eos_test() {
 fn region_never_built_is_a_warning() {
     let pr = load_str(REGION, "t.inp", None).unwrap();
     assert_eq!(pr.warnings.len(), 1);
-    assert!(pr.warnings[0].to_string().starts_with("t.inp:1:1: warning"), "{}", pr.warnings[0]);
+    assert!(
+        pr.warnings[0].to_string().starts_with("t.inp:1:1: warning"),
+        "{}",
+        pr.warnings[0]
+    );
 }
 
 #[test]
@@ -136,8 +199,14 @@ fn setup_capacity_and_resolution_errors() {
     let d = format!("nparticles = 10\ndx = 0.01\n{REGION}begin_region gas\n do_block 1\n");
     let pr = load_str(&d, "t.inp", None).unwrap();
     let e = sphc::setup::make_particles(&pr).unwrap_err();
-    assert!(e.to_string().contains("100 particles") && e.to_string().contains("nparticles = 10"), "{e}");
+    assert!(
+        e.to_string().contains("100 particles") && e.to_string().contains("nparticles = 10"),
+        "{e}"
+    );
     let d = format!("{REGION}begin_region gas\n do_block 1\n");
     let pr = load_str(&d, "t.inp", None).unwrap();
-    assert!(matches!(sphc::setup::make_particles(&pr), Err(sphc::setup::SetupError::NoResolution)));
+    assert!(matches!(
+        sphc::setup::make_particles(&pr),
+        Err(sphc::setup::SetupError::NoResolution)
+    ));
 }

@@ -29,7 +29,11 @@ fn shock_tube_counts_and_mass() {
     assert_eq!(sum.regions[0].count, 200);
     assert_eq!(sum.regions[1].count, 300);
     let exact = 4.0 * 0.4 + 1.0 * 0.6;
-    assert!((sum.total_mass - exact).abs() <= MASS_REL_TOL * exact, "{}", sum.total_mass);
+    assert!(
+        (sum.total_mass - exact).abs() <= MASS_REL_TOL * exact,
+        "{}",
+        sum.total_mass
+    );
     assert!((sum.regions[0].mass - 1.6).abs() <= MASS_REL_TOL * 1.6);
     // cell-centred lattice: spacing 0.002 cm, end particles half a cell inside
     assert!((p.s.x[0].x - (-0.4 + 0.001)).abs() < POS_TOL);
@@ -42,14 +46,18 @@ fn shock_tube_counts_and_mass() {
     assert!((sum.h_min - 0.0024).abs() < POS_TOL && (sum.h_max - 0.0024).abs() < POS_TOL);
     assert!(p.s.x.iter().all(|x| x.y == 0.0 && x.z == 0.0));
     let text = sum.to_string();
-    assert!(text.contains("high den") && text.contains("200") && text.contains("2.200000e0"), "{text}");
+    assert!(
+        text.contains("high den") && text.contains("200") && text.contains("2.200000e0"),
+        "{text}"
+    );
 }
 
 #[test]
 fn par_file_reads_back_identically() {
     let pr = shock();
     let par = sphc::par::write_par(&pr);
-    let deck = sphc::script::parse_str(&par, "shock.par", None, None, &Vocab).unwrap_or_else(|e| panic!("{e}\n{par}"));
+    let deck = sphc::script::parse_str(&par, "shock.par", None, None, &Vocab)
+        .unwrap_or_else(|e| panic!("{e}\n{par}"));
     let back = build_problem(&deck).unwrap_or_else(|e| panic!("{e}\n{par}"));
     assert_eq!(back.params, pr.params);
     assert_eq!(back.materials, pr.materials);
@@ -65,6 +73,10 @@ fn par_file_reads_back_identically() {
     }
     assert!(back.builds.is_empty(), "a .par holds no geometry");
     for s in sphc::params::GLOBAL_PARAMS {
-        assert!(par.lines().any(|l| l.starts_with(&format!("{} ", s.name))), "{} missing from the .par", s.name);
+        assert!(
+            par.lines().any(|l| l.starts_with(&format!("{} ", s.name))),
+            "{} missing from the .par",
+            s.name
+        );
     }
 }
