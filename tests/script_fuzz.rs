@@ -129,8 +129,12 @@ fn shipped_decks_parse() {
     let decks = decks();
     assert!(decks.len() >= 2, "units.inp and eos_test.inp are shipped");
     for (path, _) in &decks {
+        // syntax with the test vocabulary, then the whole deck with the real one
         parse_file(path.as_ref(), Some(&inputs_dir()), &TestVocab)
             .unwrap_or_else(|e| panic!("{path}: {e}"));
+        if !path.ends_with("units.inp") {
+            sphc::problem::load(path.as_ref(), Some(&inputs_dir())).unwrap_or_else(|e| panic!("{path}: {e}"));
+        }
     }
 }
 
@@ -158,5 +162,9 @@ proptest! {
         }
         let text = lines.join("\n");
         let _ = parse_bytes_full(text.as_bytes(), "m.inp", None, Some(&inputs_dir()), &TestVocab);
+        // and through the real vocabulary and the problem builder
+        if let Ok(p) = parse_bytes_full(text.as_bytes(), "m.inp", None, Some(&inputs_dir()), &sphc::params::Vocab) {
+            let _ = sphc::problem::build_problem(&p.deck);
+        }
     }
 }
