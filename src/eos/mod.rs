@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use crate::materials::Material;
 
+pub mod grun;
 pub mod linear;
 pub mod pg;
 pub mod usup;
@@ -162,6 +163,7 @@ pub fn make_eos(name: &str, mat: &Material, opts: &EosOptions) -> Result<Arc<dyn
         "pg" => Arc::new(pg::PerfectGas::new(mat, opts)?),
         "linear" => Arc::new(linear::Linear::new(mat, opts)?),
         "usup" => Arc::new(usup::Usup::new(mat, opts)?),
+        "grun" => Arc::new(grun::Grun::new(mat, opts)?),
         _ => {
             return Err(EosError::Invalid {
                 eos: "eos",
