@@ -15,10 +15,15 @@ use std::sync::Arc;
 
 use crate::materials::Material;
 
+pub mod crush;
 pub mod grun;
+pub mod jwl;
 pub mod linear;
+pub mod moylan;
 pub mod pg;
 pub mod usup;
+pub mod water;
+pub mod won;
 
 /// Gas constant of §3.3, erg/(mol K) (the manual's fixed value).
 pub const R_GAS: f64 = 8.317e7;
@@ -164,6 +169,14 @@ pub fn make_eos(name: &str, mat: &Material, opts: &EosOptions) -> Result<Arc<dyn
         "linear" => Arc::new(linear::Linear::new(mat, opts)?),
         "usup" => Arc::new(usup::Usup::new(mat, opts)?),
         "grun" => Arc::new(grun::Grun::new(mat, opts)?),
+        "won" => Arc::new(won::Won::new(mat, opts)?),
+        "water" => Arc::new(water::Water::new(mat, opts)?),
+        "moylan" => Arc::new(moylan::Moylan::new(mat, opts)?),
+        "crush" => Arc::new(crush::Crush::new(crush::Kind::Crush, mat, opts)?),
+        "fabric" => Arc::new(crush::Crush::new(crush::Kind::Fabric, mat, opts)?),
+        "granite" => Arc::new(crush::Crush::new(crush::Kind::Granite, mat, opts)?),
+        "berrea" => Arc::new(crush::Crush::new(crush::Kind::Berrea, mat, opts)?),
+        "jwl" => Arc::new(jwl::Jwl::new(mat, opts)?),
         _ => {
             return Err(EosError::Invalid {
                 eos: "eos",
