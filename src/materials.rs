@@ -95,7 +95,10 @@ impl MaterialTable {
     pub fn find(&self, name: &str) -> Option<usize> {
         let pos = |n: &str| self.materials.iter().position(|m| m.name == n);
         pos(name).or_else(|| {
-            ALIASES.iter().find(|(alias, _)| *alias == name).and_then(|(_, real)| pos(real))
+            ALIASES
+                .iter()
+                .find(|(alias, _)| *alias == name)
+                .and_then(|(_, real)| pos(real))
         })
     }
     pub fn get(&self, i: usize) -> &Material {
@@ -150,7 +153,12 @@ impl MaterialTable {
 
 /// One row of the built-in table, constants in [`MATERIAL_FIELDS`] order.
 fn row(number: usize, name: &str, description: &str, v: [f64; 28]) -> Material {
-    let mut m = Material { name: name.into(), number, description: description.into(), ..Material::default() };
+    let mut m = Material {
+        name: name.into(),
+        number,
+        description: description.into(),
+        ..Material::default()
+    };
     for ((f, _, _), x) in MATERIAL_FIELDS.iter().zip(v) {
         let known = m.set(f, x);
         debug_assert!(known);
@@ -213,7 +221,13 @@ pub fn builtin() -> MaterialTable {
         ("ti", "Titanium, grade 1",
             [4.51,   4.88e5,  5.23e6,  47.867, 47.867, 22.0, 6.828,  1.1,    0.0,    1.05,   1.6667,   6.9e6, 1941.0, 2.96e9, 3560.0, 8.88e10, 3560.0, 0.0,     0.0, 0.0, 1.6e6,  1.03e12, 1.7e9,  2.4e9,  2.4e9,  0.34, 0.24, 0.05]),
     ];
-    let materials: Vec<Material> =
-        rows.iter().enumerate().map(|(i, (n, d, v))| row(i + 1, n, d, *v)).collect();
-    MaterialTable { n_builtin: materials.len(), materials }
+    let materials: Vec<Material> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, (n, d, v))| row(i + 1, n, d, *v))
+        .collect();
+    MaterialTable {
+        n_builtin: materials.len(),
+        materials,
+    }
 }

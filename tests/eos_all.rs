@@ -21,25 +21,109 @@ fn cases() -> Vec<(&'static str, &'static str, EosOptions, f64)> {
         ..d()
     };
     vec![
-        ("pg", "al2017", EosOptions { gamma: Some(5.0 / 3.0), mu: Some(27.0), ..d() }, 1.0),
-        ("pg", "pg", EosOptions { gammap: Some(1.2), ..d() }, 1.0),
-        ("linear", "al6061", EosOptions { pmin: Some(-1e12), ..d() }, 1.0),
+        (
+            "pg",
+            "al2017",
+            EosOptions {
+                gamma: Some(5.0 / 3.0),
+                mu: Some(27.0),
+                ..d()
+            },
+            1.0,
+        ),
+        (
+            "pg",
+            "pg",
+            EosOptions {
+                gammap: Some(1.2),
+                ..d()
+            },
+            1.0,
+        ),
+        (
+            "linear",
+            "al6061",
+            EosOptions {
+                pmin: Some(-1e12),
+                ..d()
+            },
+            1.0,
+        ),
         ("usup", "al6061", d(), 1.0),
         ("usup", "cu", d(), 2.0),
         ("grun", "al6061", d(), 1.0),
-        ("grun", "cu", EosOptions { mu: Some(1e-3), ..d() }, 2.0),
+        (
+            "grun",
+            "cu",
+            EosOptions {
+                mu: Some(1e-3),
+                ..d()
+            },
+            2.0,
+        ),
         ("grun", "n2", d(), 0.2),
         ("grun", "h20", d(), 0.25),
         ("won", "al6061", d(), 1.0),
         ("won", "fe", d(), 2.0),
         ("water", "h20", d(), 0.25),
-        ("water", "h20", EosOptions { mu: Some(-1e9), ..d() }, 0.25),
+        (
+            "water",
+            "h20",
+            EosOptions {
+                mu: Some(-1e9),
+                ..d()
+            },
+            0.25,
+        ),
         ("moylan", "h20", d(), 0.25),
-        ("moylan", "h20", EosOptions { mu: Some(1e-3), ..d() }, 0.25),
-        ("crush", "al1350", EosOptions { porosity: Some(0.5), p_elastic: Some(2e9), p_crush: Some(1e10), cshape: Some(0.75), ..d() }, 0.5),
-        ("fabric", "nylon", EosOptions { porosity: Some(0.3), ..d() }, 0.3),
-        ("granite", "granite", EosOptions { porosity: Some(0.25), ..d() }, 0.6),
-        ("berrea", "granite", EosOptions { porosity: Some(0.154), ..d() }, 0.6),
+        (
+            "moylan",
+            "h20",
+            EosOptions {
+                mu: Some(1e-3),
+                ..d()
+            },
+            0.25,
+        ),
+        (
+            "crush",
+            "al1350",
+            EosOptions {
+                porosity: Some(0.5),
+                p_elastic: Some(2e9),
+                p_crush: Some(1e10),
+                cshape: Some(0.75),
+                ..d()
+            },
+            0.5,
+        ),
+        (
+            "fabric",
+            "nylon",
+            EosOptions {
+                porosity: Some(0.3),
+                ..d()
+            },
+            0.3,
+        ),
+        (
+            "granite",
+            "granite",
+            EosOptions {
+                porosity: Some(0.25),
+                ..d()
+            },
+            0.6,
+        ),
+        (
+            "berrea",
+            "granite",
+            EosOptions {
+                porosity: Some(0.154),
+                ..d()
+            },
+            0.6,
+        ),
         ("jwl", "pg", tnt, 0.4),
     ]
 }
@@ -75,8 +159,15 @@ fn t_to_e_to_t_round_trip() {
                 // evaluated in the run form; only elastic states invert.
                 if r.hist == s.hist {
                     checked += 1;
-                    assert!((r.t - temp).abs() / temp < ROUND_TRIP, "{name}/{mat} rho={rho} T={temp}: {}", r.t);
-                    assert!((r.p - s.p).abs() <= ROUND_TRIP * s.p.abs().max(1e6), "{name}/{mat} rho={rho} T={temp}");
+                    assert!(
+                        (r.t - temp).abs() / temp < ROUND_TRIP,
+                        "{name}/{mat} rho={rho} T={temp}: {}",
+                        r.t
+                    );
+                    assert!(
+                        (r.p - s.p).abs() <= ROUND_TRIP * s.p.abs().max(1e6),
+                        "{name}/{mat} rho={rho} T={temp}"
+                    );
                 }
             }
         }
@@ -92,9 +183,16 @@ fn sound_speed_real_and_positive_over_eos_test_range() {
         for rho in grid(scale, 5.0 * scale, 41) {
             for temp in grid(100.0, 5e3, 50) {
                 let s = eos.from_rho_t(rho, temp, n0).unwrap();
-                assert!(s.cs.is_finite() && s.cs > 0.0, "{name}/{mat} rho={rho} T={temp}: {}", s.cs);
+                assert!(
+                    s.cs.is_finite() && s.cs > 0.0,
+                    "{name}/{mat} rho={rho} T={temp}: {}",
+                    s.cs
+                );
                 let r = eos.from_rho_e(rho, s.e, n0);
-                assert!(r.cs.is_finite() && r.cs > 0.0 && r.p.is_finite(), "{name}/{mat} rho={rho} T={temp}");
+                assert!(
+                    r.cs.is_finite() && r.cs > 0.0 && r.p.is_finite(),
+                    "{name}/{mat} rho={rho} T={temp}"
+                );
             }
         }
     }
@@ -102,8 +200,12 @@ fn sound_speed_real_and_positive_over_eos_test_range() {
 
 #[test]
 fn run_form_never_nan_on_extreme_grid() {
-    let rhos = [1e-20, 1e-8, 1e-3, 0.1, 0.5, 1.0, 2.0, 5.0, 20.0, 100.0, 1e4, 1e6];
-    let es = [-1e20, -1e14, -1e10, -1.0, 0.0, 1.0, 1e6, 1e9, 1e11, 1e13, 1e16, 1e20];
+    let rhos = [
+        1e-20, 1e-8, 1e-3, 0.1, 0.5, 1.0, 2.0, 5.0, 20.0, 100.0, 1e4, 1e6,
+    ];
+    let es = [
+        -1e20, -1e14, -1e10, -1.0, 0.0, 1.0, 1e6, 1e9, 1e11, 1e13, 1e16, 1e20,
+    ];
     let hs = [0.0, 0.1, 0.5, 0.9];
     for (name, mat, opts, _) in cases() {
         let eos = build(name, mat, &opts);
@@ -111,7 +213,11 @@ fn run_form_never_nan_on_extreme_grid() {
             for &e in &es {
                 for &h in &hs {
                     let s = eos.from_rho_e(rho, e, h);
-                    let ok = !s.p.is_nan() && !s.t.is_nan() && s.cs.is_finite() && s.cs > 0.0 && !s.hist.is_nan();
+                    let ok = !s.p.is_nan()
+                        && !s.t.is_nan()
+                        && s.cs.is_finite()
+                        && s.cs > 0.0
+                        && !s.hist.is_nan();
                     assert!(ok, "{name}/{mat} rho={rho} e={e} h={h}: {s:?}");
                 }
             }

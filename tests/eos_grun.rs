@@ -25,7 +25,11 @@ fn grun_reproduces_rankine_hugoniot_for_al6061_and_cu() {
             let us = m.cs_0 + m.s_shock * up;
             let rho = m.rho_0 * us / (us - up);
             let s = eos.from_rho_e(rho, e0 + 0.5 * up * up, 0.0);
-            assert!(rel(s.p, m.rho_0 * us * up) < RH_TOL, "{name} up={up}: {}", s.p);
+            assert!(
+                rel(s.p, m.rho_0 * us * up) < RH_TOL,
+                "{name} up={up}: {}",
+                s.p
+            );
             assert_eq!(s.phase, Phase::Solid);
         }
     }
@@ -52,7 +56,12 @@ fn phases_follow_temperature() {
     let n2 = t.get(t.find("n2").unwrap());
     let g = Grun::new(n2, &EosOptions::default()).unwrap();
     assert!(g.molecular);
-    assert_eq!(g.from_rho_t(0.01, 0.5 * (n2.tvap + n2.tdiss), 0.0).unwrap().phase, Phase::MolecGas);
+    assert_eq!(
+        g.from_rho_t(0.01, 0.5 * (n2.tvap + n2.tdiss), 0.0)
+            .unwrap()
+            .phase,
+        Phase::MolecGas
+    );
     let e_d = g.from_rho_t(0.01, n2.tdiss - 1e-6, 0.0).unwrap().e + 0.5 * n2.hdiss;
     assert_eq!(g.from_rho_e(0.01, e_d, 0.0).phase, Phase::Dissociating);
 }
@@ -76,10 +85,18 @@ fn check_continuity(name: &str, rho: f64, opts: &EosOptions) {
     let g = Grun::new(m, opts).unwrap();
     for k in g.knots(rho) {
         let de = 1e-9 * k.abs();
-        let (a, b) = (g.from_rho_e(rho, k - de, 0.0), g.from_rho_e(rho, k + de, 0.0));
+        let (a, b) = (
+            g.from_rho_e(rho, k - de, 0.0),
+            g.from_rho_e(rho, k + de, 0.0),
+        );
         // Pressure scale: the larger of the state and the solid tension cut.
         let scale = a.p.abs().max(b.p.abs()).max(1e9);
-        assert!((a.p - b.p).abs() / scale < CONT_TOL, "{name} rho={rho} knot {k}: {} vs {}", a.p, b.p);
+        assert!(
+            (a.p - b.p).abs() / scale < CONT_TOL,
+            "{name} rho={rho} knot {k}: {} vs {}",
+            a.p,
+            b.p
+        );
     }
 }
 
@@ -90,7 +107,15 @@ fn pressure_is_continuous_across_every_phase_boundary() {
         let rho0 = m.get(m.find(name).unwrap()).rho_0;
         for f in [0.01, 0.5, 1.0, 1.3, 2.0] {
             check_continuity(name, f * rho0, &EosOptions::default());
-            check_continuity(name, f * rho0, &EosOptions { pmin: Some(0.0), pmin_liq: Some(0.0), ..Default::default() });
+            check_continuity(
+                name,
+                f * rho0,
+                &EosOptions {
+                    pmin: Some(0.0),
+                    pmin_liq: Some(0.0),
+                    ..Default::default()
+                },
+            );
         }
     }
 }
@@ -104,10 +129,17 @@ fn tension_limits_pmin_and_pmin_liq() {
     assert_eq!(solid.p, -1e9);
     let liquid = g.from_rho_t(0.8 * m.rho_0, m.tmelt + 50.0, 0.0).unwrap();
     assert_eq!(liquid.p, -1e6);
-    let opts = EosOptions { pmin: Some(-2e9), pmin_liq: Some(-3e7), ..Default::default() };
+    let opts = EosOptions {
+        pmin: Some(-2e9),
+        pmin_liq: Some(-3e7),
+        ..Default::default()
+    };
     let g = make_eos("grun", m, &opts).unwrap();
     assert_eq!(g.from_rho_t(0.8 * m.rho_0, 300.0, 0.0).unwrap().p, -2e9);
-    assert_eq!(g.from_rho_t(0.8 * m.rho_0, m.tmelt + 50.0, 0.0).unwrap().p, -3e7);
+    assert_eq!(
+        g.from_rho_t(0.8 * m.rho_0, m.tmelt + 50.0, 0.0).unwrap().p,
+        -3e7
+    );
 }
 
 #[test]
@@ -117,9 +149,20 @@ fn mu_scales_pressure_and_sound_speed() {
     let t = builtin();
     let m = t.get(t.find("cu").unwrap());
     let a = make_eos("grun", m, &EosOptions::default()).unwrap();
-    let b = make_eos("grun", m, &EosOptions { mu: Some(1e-3), ..Default::default() }).unwrap();
+    let b = make_eos(
+        "grun",
+        m,
+        &EosOptions {
+            mu: Some(1e-3),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     for (rho, temp) in [(9.5, 300.0), (12.0, 2000.0)] {
-        let (sa, sb) = (a.from_rho_t(rho, temp, 0.0).unwrap(), b.from_rho_t(rho, temp, 0.0).unwrap());
+        let (sa, sb) = (
+            a.from_rho_t(rho, temp, 0.0).unwrap(),
+            b.from_rho_t(rho, temp, 0.0).unwrap(),
+        );
         assert!(rel(sb.p, 1e-3 * sa.p) < TOL);
         assert!(rel(sb.cs, 1e-3f64.sqrt() * sa.cs) < TOL);
     }

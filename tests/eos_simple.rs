@@ -16,7 +16,11 @@ fn pg_gives_p_equals_r_over_mu_rho_t() {
     let t = builtin();
     let pg = t.get(t.find("pg").unwrap());
     for (gamma, mu) in [(5.0 / 3.0, 1.0), (1.4, 28.0), (1.1, 27.0)] {
-        let opts = EosOptions { gamma: Some(gamma), mu: Some(mu), ..Default::default() };
+        let opts = EosOptions {
+            gamma: Some(gamma),
+            mu: Some(mu),
+            ..Default::default()
+        };
         let eos = make_eos("pg", pg, &opts).unwrap();
         for (rho, temp) in [(1.0, 300.0), (4.0, 300.0), (1e-3, 5e3), (2.5, 1e6)] {
             let s = eos.from_rho_t(rho, temp, 0.0).unwrap();
@@ -37,9 +41,33 @@ fn pg_defaults_and_validation() {
     let s = eos.from_rho_t(1.0, 300.0, 0.0).unwrap();
     // γ = 5/3 and μ = a_mol = 1 by default.
     assert!(rel(s.e, 1.5 * R_GAS * 300.0) < EXACT);
-    assert!(make_eos("pg", pg, &EosOptions { gamma: Some(1.0), ..Default::default() }).is_err());
-    assert!(make_eos("pg", pg, &EosOptions { mu: Some(0.0), ..Default::default() }).is_err());
-    assert!(make_eos("pg", pg, &EosOptions { gammap: Some(1.0), ..Default::default() }).is_err());
+    assert!(make_eos(
+        "pg",
+        pg,
+        &EosOptions {
+            gamma: Some(1.0),
+            ..Default::default()
+        }
+    )
+    .is_err());
+    assert!(make_eos(
+        "pg",
+        pg,
+        &EosOptions {
+            mu: Some(0.0),
+            ..Default::default()
+        }
+    )
+    .is_err());
+    assert!(make_eos(
+        "pg",
+        pg,
+        &EosOptions {
+            gammap: Some(1.0),
+            ..Default::default()
+        }
+    )
+    .is_err());
     assert!(make_eos("nonsense", pg, &EosOptions::default()).is_err());
 }
 
@@ -51,7 +79,12 @@ fn pg_gammap_follows_the_polytrope() {
     const TOL: f64 = 1e-9;
     let t = builtin();
     for gp in [4.0 / 3.0, 1.2, 2.5] {
-        let opts = EosOptions { gamma: Some(5.0 / 3.0), mu: Some(2.0), gammap: Some(gp), ..Default::default() };
+        let opts = EosOptions {
+            gamma: Some(5.0 / 3.0),
+            mu: Some(2.0),
+            gammap: Some(gp),
+            ..Default::default()
+        };
         let eos = make_eos("pg", t.get(0), &opts).unwrap();
         let (rho0, rho1, n) = (1.0, 4.0, 2000);
         let s0 = eos.from_rho_t(rho0, 300.0, 0.0).unwrap();
@@ -75,7 +108,10 @@ fn pg_gammap_follows_the_polytrope() {
 fn linear_is_bulk_modulus_times_strain() {
     let t = builtin();
     let m = t.get(t.find("al6061").unwrap());
-    let no_cut = EosOptions { pmin: Some(-1e13), ..Default::default() };
+    let no_cut = EosOptions {
+        pmin: Some(-1e13),
+        ..Default::default()
+    };
     let eos = make_eos("linear", m, &no_cut).unwrap();
     let k = m.ey / (3.0 * (1.0 - 2.0 * m.pr));
     for rho in [2.6, 2.703, 2.9, 3.5] {
@@ -85,11 +121,19 @@ fn linear_is_bulk_modulus_times_strain() {
         assert_eq!(s.phase, Phase::Solid);
     }
     // Tension is cut at pmin.
-    let opts = EosOptions { pmin: Some(-1e8), ..Default::default() };
+    let opts = EosOptions {
+        pmin: Some(-1e8),
+        ..Default::default()
+    };
     let eos = make_eos("linear", m, &opts).unwrap();
     assert_eq!(eos.from_rho_e(2.0, 3e9, 0.0).p, -1e8);
     // Fluids have no Young's modulus.
-    assert!(make_eos("linear", t.get(t.find("n2").unwrap()), &EosOptions::default()).is_err());
+    assert!(make_eos(
+        "linear",
+        t.get(t.find("n2").unwrap()),
+        &EosOptions::default()
+    )
+    .is_err());
 }
 
 /// Hugoniot state of a linear Us–Up fit from the jump conditions alone.
@@ -132,7 +176,10 @@ fn usup_sound_speed_at_rest_is_c0_and_t_inverts() {
     const TOL: f64 = 1e-12;
     let t = builtin();
     let m = t.get(t.find("cu").unwrap());
-    let no_cut = EosOptions { pmin: Some(-1e13), ..Default::default() };
+    let no_cut = EosOptions {
+        pmin: Some(-1e13),
+        ..Default::default()
+    };
     let eos = make_eos("usup", m, &no_cut).unwrap();
     let s = eos.from_rho_t(m.rho_0, 300.0, 0.0).unwrap();
     assert!(rel(s.cs, m.cs_0) < TOL);

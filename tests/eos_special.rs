@@ -22,10 +22,36 @@ fn water_pressure_at_1_1_g_cc() {
     let c = eos.from_rho_t(1.0, 300.0, 0.0).unwrap().cs;
     assert!(rel(c, (7.0 * 3e9f64).sqrt()) < EXACT && (c - 1.45e5).abs() < 0.01e5);
     // mu scales Pw; mu < 0 selects P = (−mu) ρ⁷.
-    let e = make_eos("water", &mat("h2o"), &EosOptions { mu: Some(1e-3), ..Default::default() }).unwrap();
-    assert!(rel(e.from_rho_t(1.1, 300.0, 0.0).unwrap().p, 3e6 * (1.1f64.powi(7) - 1.0)) < EXACT);
-    let e = make_eos("water", &mat("h2o"), &EosOptions { mu: Some(-2.5e9), ..Default::default() }).unwrap();
-    assert!(rel(e.from_rho_t(1.1, 300.0, 0.0).unwrap().p, 2.5e9 * 1.1f64.powi(7)) < EXACT);
+    let e = make_eos(
+        "water",
+        &mat("h2o"),
+        &EosOptions {
+            mu: Some(1e-3),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        rel(
+            e.from_rho_t(1.1, 300.0, 0.0).unwrap().p,
+            3e6 * (1.1f64.powi(7) - 1.0)
+        ) < EXACT
+    );
+    let e = make_eos(
+        "water",
+        &mat("h2o"),
+        &EosOptions {
+            mu: Some(-2.5e9),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        rel(
+            e.from_rho_t(1.1, 300.0, 0.0).unwrap().p,
+            2.5e9 * 1.1f64.powi(7)
+        ) < EXACT
+    );
 }
 
 #[test]
@@ -41,7 +67,15 @@ fn moylan_matches_liquid_water_at_rest_and_scales_with_mu() {
     let dpdr_t = (t(1.0 + 1e-6) - t(1.0 - 1e-6)) / 2e-6;
     assert!(rel(dpdr_t, 1.483e5f64.powi(2)) < FD_TOL);
     assert!(s.cs > 1.483e5);
-    let m = make_eos("moylan", &mat("h20"), &EosOptions { mu: Some(1e-2), ..Default::default() }).unwrap();
+    let m = make_eos(
+        "moylan",
+        &mat("h20"),
+        &EosOptions {
+            mu: Some(1e-2),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let sm = m.from_rho_t(1.05, 320.0, 0.0).unwrap();
     let s1 = eos.from_rho_t(1.05, 320.0, 0.0).unwrap();
     assert!(rel(sm.p, 1e-2 * s1.p) < EXACT && rel(sm.cs, 0.1 * s1.cs) < FD_TOL);
@@ -51,13 +85,20 @@ fn moylan_matches_liquid_water_at_rest_and_scales_with_mu() {
 /// Standard JWL form in relative volume V and energy per initial volume Ev.
 fn jwl_standard(v: f64, ev: f64) -> f64 {
     let (a, b, r1, r2, w) = (3.712e12, 3.231e10, 4.15, 0.95, 0.30);
-    a * (1.0 - w / (r1 * v)) * (-r1 * v).exp() + b * (1.0 - w / (r2 * v)) * (-r2 * v).exp() + w * ev / v
+    a * (1.0 - w / (r1 * v)) * (-r1 * v).exp()
+        + b * (1.0 - w / (r2 * v)) * (-r2 * v).exp()
+        + w * ev / v
 }
 
 #[test]
 fn jwl_tnt_at_three_relative_volumes() {
     // Dobratz & Crawford TNT: ρ0 1.63, A 3.712 Mbar, B 0.03231 Mbar, R1 4.15, R2 0.95, ω 0.30, E0 0.07 Mbar.
-    let opts = EosOptions { jwl: Some([0.30, 3.712e12, 3.231e10, 4.15, 0.95]), rho0: Some(1.63), cv: Some(1e7), ..Default::default() };
+    let opts = EosOptions {
+        jwl: Some([0.30, 3.712e12, 3.231e10, 4.15, 0.95]),
+        rho0: Some(1.63),
+        cv: Some(1e7),
+        ..Default::default()
+    };
     let eos = make_eos("jwl", &mat("pg"), &opts).unwrap();
     let ev = 7.0e10; // erg/cc of initial volume
     for v in [1.0, 2.0, 7.0] {
@@ -93,15 +134,32 @@ fn won_with_dbar_zero_is_the_linear_hugoniot_and_joins_at_rho0() {
         assert!(rel(s.p, q.rho_0 * us * up) < RH_TOL);
     }
     // Compression and PUFF expansion branches meet at ρ0.
-    let eos = make_eos("won", &m, &EosOptions { pmin: Some(-1e13), ..Default::default() }).unwrap();
+    let eos = make_eos(
+        "won",
+        &m,
+        &EosOptions {
+            pmin: Some(-1e13),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     for e in [e0, 3.0 * e0, 1e10] {
-        let (a, b) = (eos.from_rho_e(m.rho_0 * (1.0 + 1e-12), e, 0.0), eos.from_rho_e(m.rho_0 * (1.0 - 1e-12), e, 0.0));
+        let (a, b) = (
+            eos.from_rho_e(m.rho_0 * (1.0 + 1e-12), e, 0.0),
+            eos.from_rho_e(m.rho_0 * (1.0 - 1e-12), e, 0.0),
+        );
         assert!((a.p - b.p).abs() < 1e-6 * (a.p.abs() + 1e9));
     }
 }
 
 fn crush_opts() -> EosOptions {
-    EosOptions { porosity: Some(0.5), p_elastic: Some(2e9), p_crush: Some(1e10), cshape: Some(0.75), ..Default::default() }
+    EosOptions {
+        porosity: Some(0.5),
+        p_elastic: Some(2e9),
+        p_crush: Some(1e10),
+        cshape: Some(0.75),
+        ..Default::default()
+    }
 }
 
 #[test]
@@ -124,7 +182,10 @@ fn crush_is_elastic_then_irreversible_then_fully_dense_usup() {
     // Unloading keeps the porosity (irreversible).
     let u = eos.from_rho_e(rho_i, s0.e, s.hist);
     assert_eq!(u.hist, s.hist);
-    assert!(u.p < 0.0, "unloaded to the old density, a compacted body is in tension");
+    assert!(
+        u.p < 0.0,
+        "unloaded to the old density, a compacted body is in tension"
+    );
     // Past p_crush: fully dense, exactly the usup state.
     let usup = make_eos("usup", &m, &EosOptions::default()).unwrap();
     let f = eos.from_rho_e(m.rho_0 * 1.05, s0.e, s.hist);
@@ -142,7 +203,9 @@ fn crush_cycle_dissipates_energy() {
     let s0 = eos.from_rho_t(rho_i, 300.0, 0.5).unwrap();
     let (mut e, mut n, mut rho) = (s0.e, 0.5, rho_i);
     let steps = 4000;
-    let path: Vec<f64> = (0..=steps).map(|i| rho_i * (1.0 + 0.3 * i as f64 / steps as f64)).collect();
+    let path: Vec<f64> = (0..=steps)
+        .map(|i| rho_i * (1.0 + 0.3 * i as f64 / steps as f64))
+        .collect();
     let mut cycle = path.clone();
     cycle.extend(path.iter().rev().skip(1));
     let mut last_n = n;
@@ -167,25 +230,58 @@ fn crush_cycle_dissipates_energy() {
 #[test]
 fn crush_defaults_fabric_and_rocks() {
     let al = mat("al1350");
-    let porous = EosOptions { porosity: Some(0.3), ..Default::default() };
+    let porous = EosOptions {
+        porosity: Some(0.3),
+        ..Default::default()
+    };
     // Defaults p_e = 5 sy, p_c = 10 st.
     let c = sphc::eos::crush::Crush::new(sphc::eos::crush::Kind::Crush, &al, &porous).unwrap();
-    assert_eq!(c.curve, sphc::eos::crush::CrushCurve::Power { p_e: 5.0 * al.sy, p_c: 10.0 * al.st, cshape: 1.0 });
+    assert_eq!(
+        c.curve,
+        sphc::eos::crush::CrushCurve::Power {
+            p_e: 5.0 * al.sy,
+            p_c: 10.0 * al.st,
+            cshape: 1.0
+        }
+    );
     // Fabric: no elastic range, crush at sy/10.
     let ny = mat("nylon");
     let f = sphc::eos::crush::Crush::new(sphc::eos::crush::Kind::Fabric, &ny, &porous).unwrap();
-    assert_eq!(f.curve, sphc::eos::crush::CrushCurve::Power { p_e: 0.0, p_c: 0.1 * ny.sy, cshape: 1.0 });
+    assert_eq!(
+        f.curve,
+        sphc::eos::crush::CrushCurve::Power {
+            p_e: 0.0,
+            p_c: 0.1 * ny.sy,
+            cshape: 1.0
+        }
+    );
     // Rocks need a porosity.
     let g = mat("granite");
     for name in ["granite", "berrea"] {
         let err = make_eos(name, &g, &EosOptions::default()).unwrap_err();
         assert!(err.to_string().contains("porosity must be set"), "{err}");
-        let eos = make_eos(name, &g, &EosOptions { porosity: Some(0.2), ..Default::default() }).unwrap();
+        let eos = make_eos(
+            name,
+            &g,
+            &EosOptions {
+                porosity: Some(0.2),
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let s0 = eos.from_rho_t(g.rho_0 * 0.8, 300.0, 0.2).unwrap();
         let s = eos.from_rho_e(g.rho_0 * 0.95, s0.e, 0.2);
         assert!(s.hist < 0.2 && s.p > 0.0, "{name}: {s:?}");
     }
-    assert!(make_eos("crush", &al, &EosOptions { porosity: Some(1.0), ..Default::default() }).is_err());
+    assert!(make_eos(
+        "crush",
+        &al,
+        &EosOptions {
+            porosity: Some(1.0),
+            ..Default::default()
+        }
+    )
+    .is_err());
 }
 
 /// Snow-plough porous option of §3.4: usup with pmin = 0 carries no
@@ -193,9 +289,16 @@ fn crush_defaults_fabric_and_rocks() {
 #[test]
 fn snow_plough_usup_pmin_zero() {
     let m = mat("al1350");
-    let eos = make_eos("usup", &m, &EosOptions { pmin: Some(0.0), ..Default::default() }).unwrap();
+    let eos = make_eos(
+        "usup",
+        &m,
+        &EosOptions {
+            pmin: Some(0.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let s = eos.from_rho_t(1.35, 300.0, 0.0).unwrap();
     assert_eq!(s.p, 0.0);
     assert!(eos.from_rho_t(2.8, 300.0, 0.0).unwrap().p > 0.0);
 }
-

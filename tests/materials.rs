@@ -29,7 +29,11 @@ fn condensed_materials_have_the_constants_the_eoss_need() {
     let t = builtin();
     for m in t.materials.iter().skip(1) {
         assert!(m.rho_0 > 0.0 && m.cs_0 > 0.0 && m.cv_0 > 0.0, "{}", m.name);
-        assert!(m.a_atm > 0.0 && m.z_atm >= 1.0 && m.ion_en > 0.0, "{}", m.name);
+        assert!(
+            m.a_atm > 0.0 && m.z_atm >= 1.0 && m.ion_en > 0.0,
+            "{}",
+            m.name
+        );
         assert!(m.tvap > m.tmelt && m.tmelt > 0.0, "{}", m.name);
         assert!(m.tdiss >= m.tvap, "{}", m.name);
         assert!(m.hmelt > 0.0 && m.hvap > 0.0, "{}", m.name);
@@ -50,7 +54,10 @@ fn add_material_zeroed_numbered_limited_and_unique() {
     }
     assert!(t.get_mut(k).set("rho_0", 1.42));
     assert_eq!(t.get(k).rho_0, 1.42);
-    assert_eq!(t.add("kapton"), Err(MaterialError::Duplicate("kapton".into())));
+    assert_eq!(
+        t.add("kapton"),
+        Err(MaterialError::Duplicate("kapton".into()))
+    );
     assert_eq!(t.add("cu"), Err(MaterialError::Duplicate("cu".into())));
     assert_eq!(t.add("h2o"), Err(MaterialError::Duplicate("h2o".into())));
     assert!(matches!(t.add("a b"), Err(MaterialError::BadName(_))));
@@ -82,7 +89,12 @@ fn print_csv_lists_all_materials_and_parses() {
         assert_eq!(cells[1], m.name);
         for (j, (f, _, _)) in MATERIAL_FIELDS.iter().enumerate() {
             // Shortest round-trip form: parsing gives back the exact value.
-            assert_eq!(cells[2 + j].parse::<f64>().unwrap(), m.get(f).unwrap(), "{} {f}", m.name);
+            assert_eq!(
+                cells[2 + j].parse::<f64>().unwrap(),
+                m.get(f).unwrap(),
+                "{} {f}",
+                m.name
+            );
         }
     }
 }

@@ -28,9 +28,21 @@ use crate::materials::Material;
 const BISECT_STEPS: usize = 60;
 
 /// Estimated crush curve of porous granite: (crushed fraction, P dyn/cm²).
-pub const GRANITE_CURVE: &[(f64, f64)] = &[(0.0, 0.5e10), (0.25, 1.5e10), (0.5, 2.8e10), (0.75, 4.5e10), (1.0, 7.0e10)];
+pub const GRANITE_CURVE: &[(f64, f64)] = &[
+    (0.0, 0.5e10),
+    (0.25, 1.5e10),
+    (0.5, 2.8e10),
+    (0.75, 4.5e10),
+    (1.0, 7.0e10),
+];
 /// Estimated crush curve of Berea sandstone: (crushed fraction, P dyn/cm²).
-pub const BERREA_CURVE: &[(f64, f64)] = &[(0.0, 0.35e10), (0.25, 0.9e10), (0.5, 1.6e10), (0.75, 2.6e10), (1.0, 4.0e10)];
+pub const BERREA_CURVE: &[(f64, f64)] = &[
+    (0.0, 0.35e10),
+    (0.25, 0.9e10),
+    (0.5, 1.6e10),
+    (0.75, 2.6e10),
+    (1.0, 4.0e10),
+];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
@@ -53,7 +65,11 @@ impl CrushCurve {
         match self {
             CrushCurve::Power { p_e, p_c, cshape } => p_e + (p_c - p_e) * f.powf(1.0 / cshape),
             CrushCurve::Table(t) => {
-                let i = t.iter().position(|&(x, _)| x >= f).unwrap_or(t.len() - 1).max(1);
+                let i = t
+                    .iter()
+                    .position(|&(x, _)| x >= f)
+                    .unwrap_or(t.len() - 1)
+                    .max(1);
                 let ((f0, p0), (f1, p1)) = (t[i - 1], t[i]);
                 p0 + (p1 - p0) * (f - f0) / (f1 - f0)
             }
@@ -89,26 +105,49 @@ impl Crush {
         let hug = Hugoniot::from_material(name, mat)?;
         let cv = need_pos(name, "cv_0", mat.cv_0)?;
         let n0 = match (kind, opts.porosity) {
-            (Kind::Granite | Kind::Berrea, None) => return Err(invalid(name, "porosity must be set")),
+            (Kind::Granite | Kind::Berrea, None) => {
+                return Err(invalid(name, "porosity must be set"))
+            }
             (_, None) => 0.0,
             (_, Some(n)) if (0.0..1.0).contains(&n) => n,
-            (_, Some(n)) => return Err(invalid(name, format!("porosity must be in [0, 1) (got {n})"))),
+            (_, Some(n)) => {
+                return Err(invalid(
+                    name,
+                    format!("porosity must be in [0, 1) (got {n})"),
+                ))
+            }
         };
         let curve = match kind {
             Kind::Granite => CrushCurve::Table(GRANITE_CURVE),
             Kind::Berrea => CrushCurve::Table(BERREA_CURVE),
             Kind::Crush | Kind::Fabric => {
-                let (pe_def, pc_def) = if kind == Kind::Crush { (5.0 * mat.sy, 10.0 * mat.st) } else { (0.0, 0.1 * mat.sy) };
+                let (pe_def, pc_def) = if kind == Kind::Crush {
+                    (5.0 * mat.sy, 10.0 * mat.st)
+                } else {
+                    (0.0, 0.1 * mat.sy)
+                };
                 let p_e = opts.p_elastic.unwrap_or(pe_def);
                 let p_c = opts.p_crush.unwrap_or(pc_def);
                 let cshape = need_pos(name, "cshape", opts.cshape.unwrap_or(1.0))?;
                 if !(p_e >= 0.0 && p_c > p_e && p_c.is_finite()) {
-                    return Err(invalid(name, format!("need 0 <= p_elastic < p_crush (got {p_e}, {p_c})")));
+                    return Err(invalid(
+                        name,
+                        format!("need 0 <= p_elastic < p_crush (got {p_e}, {p_c})"),
+                    ));
                 }
                 CrushCurve::Power { p_e, p_c, cshape }
             }
         };
-        Ok(Self { kind, hug, g0: mat.gamma_G, g1: mat.gamma_1, cv, n0, curve, pmin: opts.pmin_or_default() })
+        Ok(Self {
+            kind,
+            hug,
+            g0: mat.gamma_G,
+            g1: mat.gamma_1,
+            cv,
+            n0,
+            curve,
+            pmin: opts.pmin_or_default(),
+        })
     }
 
     /// Elastic-line state at porosity n: (P, T, c²) of (1 − n) P_s(ρ/(1 − n), E).
@@ -148,7 +187,11 @@ impl Crush {
 
     fn state(&self, rho: f64, e: f64, n: f64) -> Thermo {
         let (p, t, c2) = self.elastic(rho, e, n);
-        let phase = if n < self.n0 { Phase::Crushed } else { Phase::Solid };
+        let phase = if n < self.n0 {
+            Phase::Crushed
+        } else {
+            Phase::Solid
+        };
         Thermo {
             p: p.max(self.pmin),
             e,
@@ -179,7 +222,11 @@ impl Eos for Crush {
     fn from_rho_e(&self, rho: f64, e: f64, hist: f64) -> Thermo {
         let (rho, e) = sane(rho, e);
         debug_assert!((0.0..1.0).contains(&hist) || hist.is_nan());
-        let n_c = if hist.is_finite() { hist.clamp(0.0, self.n0) } else { self.n0 };
+        let n_c = if hist.is_finite() {
+            hist.clamp(0.0, self.n0)
+        } else {
+            self.n0
+        };
         self.state(rho, e, self.porosity(rho, e, n_c))
     }
     fn has_history(&self) -> bool {

@@ -80,8 +80,11 @@ impl Grun {
         let cv0 = need_pos(N, "cv_0", mat.cv_0)?;
         let cv_liq = if mat.cv_liq > 0.0 { mat.cv_liq } else { cv0 };
         let tmelt = need_pos(N, "tmelt", mat.tmelt)?;
-        if !(mat.tvap > tmelt) {
-            return Err(invalid(N, format!("tvap ({}) must exceed tmelt ({tmelt})", mat.tvap)));
+        if mat.tvap.is_nan() || mat.tvap <= tmelt {
+            return Err(invalid(
+                N,
+                format!("tvap ({}) must exceed tmelt ({tmelt})", mat.tvap),
+            ));
         }
         if !(mat.hmelt >= 0.0 && mat.hvap >= 0.0 && mat.hdiss >= 0.0) {
             return Err(invalid(N, "hmelt, hvap and hdiss must be >= 0"));
@@ -90,7 +93,11 @@ impl Grun {
         let a_mol = if mat.a_mol > 0.0 { mat.a_mol } else { a_atm };
         let z = need_pos(N, "z_atm", mat.z_atm)?;
         let ion_en = need_pos(N, "ion_en", mat.ion_en)?;
-        let gamma_mol = if mat.gamma_mol > 1.0 { mat.gamma_mol } else { 5.0 / 3.0 };
+        let gamma_mol = if mat.gamma_mol > 1.0 {
+            mat.gamma_mol
+        } else {
+            5.0 / 3.0
+        };
         let mu = need_pos(N, "mu", opts.mu_scale())?;
         let (r_mol, r_atm) = (R_GAS / a_mol, R_GAS / a_atm);
         let molecular = a_mol > a_atm && mat.hdiss > 0.0 && mat.tdiss > mat.tvap;
@@ -105,18 +112,32 @@ impl Grun {
         let mut segs: Vec<Seg> = Vec::new();
         let mut push = |t1: f64, de: f64, phase: Phase| {
             let (t0, e0) = segs.last().map_or((0.0, 0.0), |s| (s.t1, s.e1));
-            segs.push(Seg { t0, e0, t1, e1: e0 + de, phase });
+            segs.push(Seg {
+                t0,
+                e0,
+                t1,
+                e1: e0 + de,
+                phase,
+            });
         };
         push(tmelt, cv0 * tmelt, Phase::Solid);
         push(tmelt, mat.hmelt, Phase::Melting);
         push(mat.tvap, cv_liq * (mat.tvap - tmelt), Phase::Liquid);
         push(mat.tvap, mat.hvap, Phase::Vaporizing);
         if molecular {
-            push(mat.tdiss, r_mol / (gamma_mol - 1.0) * (mat.tdiss - mat.tvap), Phase::MolecGas);
+            push(
+                mat.tdiss,
+                r_mol / (gamma_mol - 1.0) * (mat.tdiss - mat.tvap),
+                Phase::MolecGas,
+            );
             push(mat.tdiss, mat.hdiss, Phase::Dissociating);
         }
         push(t_low, 1.5 * r_atm * (t_low - t_gas), Phase::AtomicGas);
-        push(t_high, 1.5 * r_atm * (t_high - t_low) + e_ion + 1.5 * z * r_atm * t_high, Phase::Ionizing);
+        push(
+            t_high,
+            1.5 * r_atm * (t_high - t_low) + e_ion + 1.5 * z * r_atm * t_high,
+            Phase::Ionizing,
+        );
         Ok(Self {
             hug,
             g0: mat.gamma_G,
@@ -167,25 +188,36 @@ impl Grun {
             }
         }
         let last = self.segs[self.segs.len() - 1];
-        (last.t1 + (eth - last.e1) / self.cv_plasma(), Phase::FullyIonized, 1.0)
+        (
+            last.t1 + (eth - last.e1) / self.cv_plasma(),
+            Phase::FullyIonized,
+            1.0,
+        )
     }
 
     /// Unscaled, uncut pressure pieces at (ρ, Eth): (condensed P_c, gas P_g).
     fn pieces(&self, rho: f64, t: f64, ph: f64, r_gas: f64) -> (f64, f64) {
         let g = self.g0 * rho + self.g1 * self.hug.rho0;
-        let theta = self.cv0 * (t.min(self.tmelt) - T_REF) + self.cv_liq * (t.min(self.tvap) - self.tmelt).max(0.0);
+        let theta = self.cv0 * (t.min(self.tmelt) - T_REF)
+            + self.cv_liq * (t.min(self.tvap) - self.tmelt).max(0.0);
         let p_cold = ph - g * self.cv0 * T_REF;
         (ph + g * theta, r_gas * rho * t.max(0.0) + p_cold.max(0.0))
     }
 
     /// Gas constant per gram of the vapour at a given phase and fraction.
     fn r_gas(&self, phase: Phase, x: f64, t: f64) -> f64 {
-        let r_vap = if self.molecular { self.r_mol } else { self.r_atm };
+        let r_vap = if self.molecular {
+            self.r_mol
+        } else {
+            self.r_atm
+        };
         match phase {
             Phase::Vaporizing => r_vap,
             Phase::MolecGas => self.r_mol,
             Phase::Dissociating => self.r_mol + x * (self.r_atm - self.r_mol),
-            Phase::Ionizing => self.r_atm * (1.0 + self.z * (t - self.t_low) / (self.t_high - self.t_low)),
+            Phase::Ionizing => {
+                self.r_atm * (1.0 + self.z * (t - self.t_low) / (self.t_high - self.t_low))
+            }
             Phase::FullyIonized => self.r_atm * (1.0 + self.z),
             _ => self.r_atm,
         }
@@ -201,7 +233,10 @@ impl Grun {
             Phase::Solid => (pc, self.pmin),
             Phase::Melting => (pc, self.pmin + x * (self.pmin_liq - self.pmin)),
             Phase::Liquid => (pc, self.pmin_liq),
-            Phase::Vaporizing => ((1.0 - x) * pc.max(self.pmin_liq / self.mu) + x * pg, f64::NEG_INFINITY),
+            Phase::Vaporizing => (
+                (1.0 - x) * pc.max(self.pmin_liq / self.mu) + x * pg,
+                f64::NEG_INFINITY,
+            ),
             _ => (pg, f64::NEG_INFINITY),
         };
         (p, cut, t, phase)
@@ -213,8 +248,17 @@ impl Grun {
         let c2 = self.mu * fd_c2(|r, en| self.eval(r, en).0, rho, e, e_scale);
         // Floor: a monatomic ideal gas at T, and a small fraction of c0.
         let floor2 = self.mu * (5.0 / 3.0) * self.r_atm * t.max(1.0);
-        let floor = floor2.sqrt().max(CS_FLOOR_FRAC * self.hug.c0() * self.mu.sqrt());
-        Thermo { p: (self.mu * p).max(cut), e, t: t.max(0.0), cs: cs_from_c2(c2, floor), phase, hist: 0.0 }
+        let floor = floor2
+            .sqrt()
+            .max(CS_FLOOR_FRAC * self.hug.c0() * self.mu.sqrt());
+        Thermo {
+            p: (self.mu * p).max(cut),
+            e,
+            t: t.max(0.0),
+            cs: cs_from_c2(c2, floor),
+            phase,
+            hist: 0.0,
+        }
     }
 
     /// The energy knots (bottom and top of every piece) at density ρ, for tests.

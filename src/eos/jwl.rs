@@ -29,15 +29,29 @@ pub struct Jwl {
 
 impl Jwl {
     pub fn new(mat: &Material, opts: &EosOptions) -> Result<Self, EosError> {
-        let [w, a, b, r1, r2] = opts.jwl.ok_or_else(|| invalid("jwl", "set_jwl w A B R1 R2 must be given"))?;
+        let [w, a, b, r1, r2] = opts
+            .jwl
+            .ok_or_else(|| invalid("jwl", "set_jwl w A B R1 R2 must be given"))?;
         if ![w, a, b].iter().all(|x| x.is_finite()) {
             return Err(invalid("jwl", "w, A and B must be finite"));
         }
         need_pos("jwl", "R1", r1)?;
         need_pos("jwl", "R2", r2)?;
-        let rho0 = need_pos("jwl", "reference density rho0", opts.rho0.unwrap_or(mat.rho_0))?;
+        let rho0 = need_pos(
+            "jwl",
+            "reference density rho0",
+            opts.rho0.unwrap_or(mat.rho_0),
+        )?;
         let cv = need_pos("jwl", "cv", opts.cv.unwrap_or(mat.cv_0))?;
-        Ok(Self { w, a, b, r1, r2, rho0, cv })
+        Ok(Self {
+            w,
+            a,
+            b,
+            r1,
+            r2,
+            rho0,
+            cv,
+        })
     }
 
     /// Pressure at density ρ (g/cc) and specific energy e (erg/g).

@@ -28,16 +28,35 @@ impl Linear {
         let rho0 = need_pos("linear", "rho_0", mat.rho_0)?;
         let ey = need_pos("linear", "ey (Young's modulus)", mat.ey)?;
         if !(0.0..0.5).contains(&mat.pr) {
-            return Err(invalid("linear", format!("pr must be in [0, 0.5) (got {})", mat.pr)));
+            return Err(invalid(
+                "linear",
+                format!("pr must be in [0, 0.5) (got {})", mat.pr),
+            ));
         }
         let k = ey / (3.0 * (1.0 - 2.0 * mat.pr));
-        let cv = if mat.cv_0 > 0.0 { mat.cv_0 } else { CV_FALLBACK };
-        Ok(Self { rho0, k, cv, pmin: opts.pmin_or_default() })
+        let cv = if mat.cv_0 > 0.0 {
+            mat.cv_0
+        } else {
+            CV_FALLBACK
+        };
+        Ok(Self {
+            rho0,
+            k,
+            cv,
+            pmin: opts.pmin_or_default(),
+        })
     }
 
     fn state(&self, rho: f64, e: f64, t: f64) -> Thermo {
         let p = (self.k * (rho / self.rho0 - 1.0)).max(self.pmin);
-        Thermo { p, e, t, cs: cs_from_c2(self.k / self.rho0, 1.0), phase: Phase::Solid, hist: 0.0 }
+        Thermo {
+            p,
+            e,
+            t,
+            cs: cs_from_c2(self.k / self.rho0, 1.0),
+            phase: Phase::Solid,
+            hist: 0.0,
+        }
     }
 }
 

@@ -95,6 +95,7 @@ pub enum EosError {
 
 /// An equation of state, fully configured for one region (material constants
 /// and region options are baked in at construction).
+#[allow(clippy::wrong_self_convention)] // the two forms of §3.3, named by their inputs
 pub trait Eos: Send + Sync + Debug {
     /// The name used after `eos` in a deck.
     fn name(&self) -> &'static str;
@@ -180,7 +181,10 @@ pub fn make_eos(name: &str, mat: &Material, opts: &EosOptions) -> Result<Arc<dyn
         _ => {
             return Err(EosError::Invalid {
                 eos: "eos",
-                msg: format!("unknown equation of state '{name}' (known: {})", EOS_NAMES.join(", ")),
+                msg: format!(
+                    "unknown equation of state '{name}' (known: {})",
+                    EOS_NAMES.join(", ")
+                ),
             })
         }
     })
@@ -188,7 +192,10 @@ pub fn make_eos(name: &str, mat: &Material, opts: &EosOptions) -> Result<Arc<dyn
 
 /// Shorthand for a validation error.
 pub(crate) fn invalid(eos: &'static str, msg: impl Into<String>) -> EosError {
-    EosError::Invalid { eos, msg: msg.into() }
+    EosError::Invalid {
+        eos,
+        msg: msg.into(),
+    }
 }
 
 /// Checks that `v` is finite and strictly positive.
@@ -203,7 +210,13 @@ pub(crate) fn need_pos(eos: &'static str, what: &str, v: f64) -> Result<f64, Eos
 /// Clamps run-time input into the evaluable domain so that no EOS returns
 /// NaN: density to at least [`RHO_TINY`], non-finite energy to 0.
 pub(crate) fn sane(rho: f64, e: f64) -> (f64, f64) {
-    let rho = if rho.is_finite() && rho > RHO_TINY { rho } else if rho == f64::INFINITY { 1e30 } else { RHO_TINY };
+    let rho = if rho.is_finite() && rho > RHO_TINY {
+        rho
+    } else if rho == f64::INFINITY {
+        1e30
+    } else {
+        RHO_TINY
+    };
     let e = if e.is_finite() { e } else { 0.0 };
     (rho, e)
 }

@@ -39,7 +39,13 @@ impl Moylan {
         let mu = need_pos("moylan", "mu", opts.mu_scale())?;
         let r = R_GAS / A_WATER;
         let y = 1.0 + (1.0 + C0 * C0 / (r * T0)).sqrt();
-        Ok(Self { r, a: r * T0 * y, b: 1.0 - 1.0 / y, mu, pmin: opts.pmin_or_default() })
+        Ok(Self {
+            r,
+            a: r * T0 * y,
+            b: 1.0 - 1.0 / y,
+            mu,
+            pmin: opts.pmin_or_default(),
+        })
     }
 
     /// ρ/(1 − bρ), continued along its tangent beyond the cap.

@@ -50,7 +50,9 @@ impl PerfectGas {
             Some(gp) => {
                 return Err(invalid(
                     "pg",
-                    format!("gammap must be finite and != 1 (isothermal needs an infinite dE/dT; got {gp})"),
+                    format!(
+                    "gammap must be finite and != 1 (isothermal needs an infinite dE/dT; got {gp})"
+                ),
                 ))
             }
         };

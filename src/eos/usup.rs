@@ -37,9 +37,16 @@ impl Hugoniot {
         let rho0 = need_pos(eos, "rho_0", mat.rho_0)?;
         let c0 = need_pos(eos, "cs_0", mat.cs_0)?;
         if !(mat.s_shock.is_finite() && mat.s_shock >= 0.0) {
-            return Err(super::invalid(eos, format!("s_shock must be >= 0 (got {})", mat.s_shock)));
+            return Err(super::invalid(
+                eos,
+                format!("s_shock must be >= 0 (got {})", mat.s_shock),
+            ));
         }
-        Ok(Self { rho0, k0: rho0 * c0 * c0, s: mat.s_shock })
+        Ok(Self {
+            rho0,
+            k0: rho0 * c0 * c0,
+            s: mat.s_shock,
+        })
     }
 
     pub fn c0(&self) -> f64 {
@@ -50,7 +57,10 @@ impl Hugoniot {
     fn ph_eta(&self, eta: f64) -> (f64, f64) {
         let raw = |x: f64| {
             let d = 1.0 - self.s * x;
-            (self.k0 * x / (d * d), self.k0 * (1.0 + self.s * x) / (d * d * d))
+            (
+                self.k0 * x / (d * d),
+                self.k0 * (1.0 + self.s * x) / (d * d * d),
+            )
         };
         if self.s > 0.0 && self.s * eta > ETA_CAP_FRAC {
             let eta_c = ETA_CAP_FRAC / self.s;
@@ -82,7 +92,14 @@ pub struct Usup {
 }
 
 /// Unclamped Mie–Grüneisen state: (P, T, c²).
-pub(crate) fn mie_gruneisen(hug: &Hugoniot, g0: f64, g1: f64, cv: f64, rho: f64, e: f64) -> (f64, f64, f64) {
+pub(crate) fn mie_gruneisen(
+    hug: &Hugoniot,
+    g0: f64,
+    g1: f64,
+    cv: f64,
+    rho: f64,
+    e: f64,
+) -> (f64, f64, f64) {
     let (ph, eh, dph, deh) = hug.eval(rho);
     let g = g0 * rho + g1 * hug.rho0; // (γ_G + γ_1 ρ0/ρ) ρ
     let eth = e - eh - cv * T_REF;
@@ -95,7 +112,13 @@ impl Usup {
     pub fn new(mat: &Material, opts: &EosOptions) -> Result<Self, EosError> {
         let hug = Hugoniot::from_material("usup", mat)?;
         let cv = need_pos("usup", "cv_0", mat.cv_0)?;
-        Ok(Self { hug, g0: mat.gamma_G, g1: mat.gamma_1, cv, pmin: opts.pmin_or_default() })
+        Ok(Self {
+            hug,
+            g0: mat.gamma_G,
+            g1: mat.gamma_1,
+            cv,
+            pmin: opts.pmin_or_default(),
+        })
     }
 
     fn state(&self, rho: f64, e: f64) -> Thermo {

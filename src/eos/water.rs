@@ -38,15 +38,30 @@ impl Water {
         if mu == 0.0 || !mu.is_finite() {
             return Err(super::invalid("water", "mu must be finite and non-zero"));
         }
-        let (pw, offset) = if mu > 0.0 { (PW * mu, RHO0.powi(7)) } else { (-mu, 0.0) };
-        Ok(Self { pw, offset, pmin: opts.pmin_or_default() })
+        let (pw, offset) = if mu > 0.0 {
+            (PW * mu, RHO0.powi(7))
+        } else {
+            (-mu, 0.0)
+        };
+        Ok(Self {
+            pw,
+            offset,
+            pmin: opts.pmin_or_default(),
+        })
     }
 
     fn state(&self, rho: f64, e: f64, t: f64) -> Thermo {
         let x = rho / RHO0;
         let p = (self.pw * (x.powi(7) - self.offset)).max(self.pmin);
         let c2 = 7.0 * self.pw * x.powi(6) / RHO0;
-        Thermo { p, e, t, cs: cs_from_c2(c2, CS_FLOOR), phase: Phase::Liquid, hist: 0.0 }
+        Thermo {
+            p,
+            e,
+            t,
+            cs: cs_from_c2(c2, CS_FLOOR),
+            phase: Phase::Liquid,
+            hist: 0.0,
+        }
     }
 }
 

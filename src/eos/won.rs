@@ -8,13 +8,16 @@
 //! * expansion (ρ < ρ0): the PUFF cohesive curve (Seaman & Linde / PUFF 66)
 //!   Ec = Es (1 − e^{N(1 − ρ0/ρ)}), N = c0²/(Γ0 Es), Es = hvap (sublimation
 //!   energy), with Grüneisen ρΓ → ρ [H + (Γ0 − H)(ρ/ρ0)^½], H = γ_mol − 1;
-//! and P = Pc + ρΓ(ρ) (E − Ec − cv·300), T = 300 + (E − Ec − cv·300)/cv.
+//!
+//! P = Pc + ρΓ(ρ) (E − Ec − cv·300), T = 300 + (E − Ec − cv·300)/cv.
 //! When `dbar` = 0 the manual says approximate values are used: we take
 //! s̄ = s_shock and d̄ = 0 (the linear fit). Both branches meet at ρ0 with
 //! P = Γ0 ρ0 (E − cv·300). Tension is cut at pmin.
 
 use super::usup::CS_FLOOR_FRAC;
-use super::{cs_from_c2, fd_c2, invalid, need_pos, sane, Eos, EosError, EosOptions, Phase, Thermo, T_REF};
+use super::{
+    cs_from_c2, fd_c2, invalid, need_pos, sane, Eos, EosError, EosOptions, Phase, Thermo, T_REF,
+};
 use crate::materials::Material;
 
 /// Fraction of the largest compression with a real Hugoniot beyond which Ph is continued linearly.
@@ -43,15 +46,27 @@ impl Won {
         let rho0 = need_pos(N, "rho_0", mat.rho_0)?;
         let c0 = need_pos(N, "cs_0", mat.cs_0)?;
         let cv = need_pos(N, "cv_0", mat.cv_0)?;
-        let (sbar, dbar) = if mat.dbar == 0.0 { (mat.s_shock, 0.0) } else { (mat.sbar, mat.dbar) };
+        let (sbar, dbar) = if mat.dbar == 0.0 {
+            (mat.s_shock, 0.0)
+        } else {
+            (mat.sbar, mat.dbar)
+        };
         if !(sbar >= 0.0 && dbar >= 0.0) {
             return Err(invalid(N, "sbar and dbar must be >= 0"));
         }
         let g0 = need_pos(N, "gamma_G + gamma_1", mat.gamma_G + mat.gamma_1)?;
         let es = need_pos(N, "hvap (sublimation energy)", mat.hvap)?;
-        let gm = if mat.gamma_mol > 1.0 { mat.gamma_mol } else { 5.0 / 3.0 };
+        let gm = if mat.gamma_mol > 1.0 {
+            mat.gamma_mol
+        } else {
+            5.0 / 3.0
+        };
         let lim = sbar + 2.0 * dbar.sqrt();
-        let eta_cap = if lim > 0.0 { ETA_CAP_FRAC / lim } else { f64::INFINITY };
+        let eta_cap = if lim > 0.0 {
+            ETA_CAP_FRAC / lim
+        } else {
+            f64::INFINITY
+        };
         Ok(Self {
             rho0,
             c0,
