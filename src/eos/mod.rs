@@ -15,9 +15,15 @@ use std::sync::Arc;
 
 use crate::materials::Material;
 
+pub mod crush;
+pub mod grun;
+pub mod jwl;
 pub mod linear;
+pub mod moylan;
 pub mod pg;
 pub mod usup;
+pub mod water;
+pub mod won;
 
 /// Gas constant of §3.3, erg/(mol K) (the manual's fixed value).
 pub const R_GAS: f64 = 8.317e7;
@@ -96,6 +102,7 @@ pub enum EosError {
 
 /// An equation of state, fully configured for one region (material constants
 /// and region options are baked in at construction).
+#[allow(clippy::wrong_self_convention)] // the two forms of §3.3, named by their inputs
 pub trait Eos: Send + Sync + Debug {
     /// The name used after `eos` in a deck.
     fn name(&self) -> &'static str;
@@ -169,10 +176,22 @@ pub fn make_eos(name: &str, mat: &Material, opts: &EosOptions) -> Result<Arc<dyn
         "pg" => Arc::new(pg::PerfectGas::new(mat, opts)?),
         "linear" => Arc::new(linear::Linear::new(mat, opts)?),
         "usup" => Arc::new(usup::Usup::new(mat, opts)?),
+        "grun" => Arc::new(grun::Grun::new(mat, opts)?),
+        "won" => Arc::new(won::Won::new(mat, opts)?),
+        "water" => Arc::new(water::Water::new(mat, opts)?),
+        "moylan" => Arc::new(moylan::Moylan::new(mat, opts)?),
+        "crush" => Arc::new(crush::Crush::new(crush::Kind::Crush, mat, opts)?),
+        "fabric" => Arc::new(crush::Crush::new(crush::Kind::Fabric, mat, opts)?),
+        "granite" => Arc::new(crush::Crush::new(crush::Kind::Granite, mat, opts)?),
+        "berrea" => Arc::new(crush::Crush::new(crush::Kind::Berrea, mat, opts)?),
+        "jwl" => Arc::new(jwl::Jwl::new(mat, opts)?),
         _ => {
             return Err(EosError::Invalid {
                 eos: "eos",
-                msg: format!("unknown equation of state '{name}' (known: {})", EOS_NAMES.join(", ")),
+                msg: format!(
+                    "unknown equation of state '{name}' (known: {})",
+                    EOS_NAMES.join(", ")
+                ),
             })
         }
     })
@@ -180,7 +199,10 @@ pub fn make_eos(name: &str, mat: &Material, opts: &EosOptions) -> Result<Arc<dyn
 
 /// Shorthand for a validation error.
 pub(crate) fn invalid(eos: &'static str, msg: impl Into<String>) -> EosError {
-    EosError::Invalid { eos, msg: msg.into() }
+    EosError::Invalid {
+        eos,
+        msg: msg.into(),
+    }
 }
 
 /// Checks that `v` is finite and strictly positive.
@@ -195,7 +217,13 @@ pub(crate) fn need_pos(eos: &'static str, what: &str, v: f64) -> Result<f64, Eos
 /// Clamps run-time input into the evaluable domain so that no EOS returns
 /// NaN: density to at least [`RHO_TINY`], non-finite energy to 0.
 pub(crate) fn sane(rho: f64, e: f64) -> (f64, f64) {
-    let rho = if rho.is_finite() && rho > RHO_TINY { rho } else if rho == f64::INFINITY { 1e30 } else { RHO_TINY };
+    let rho = if rho.is_finite() && rho > RHO_TINY {
+        rho
+    } else if rho == f64::INFINITY {
+        1e30
+    } else {
+        RHO_TINY
+    };
     let e = if e.is_finite() { e } else { 0.0 };
     (rho, e)
 }
