@@ -116,8 +116,16 @@ mod tests {
         let v = vec![Vec3::new(1.0, 2.0, 0.0), Vec3::zeros()];
         let h = vec![0.2, 0.2];
         let walls = [
-            Wall { axis: 0, side: Side::Lo, pos: 0.0 },
-            Wall { axis: 1, side: Side::Lo, pos: 0.0 },
+            Wall {
+                axis: 0,
+                side: Side::Lo,
+                pos: 0.0,
+            },
+            Wall {
+                axis: 1,
+                side: Side::Lo,
+                pos: 0.0,
+            },
         ];
         let mut g = Ghosts::default();
         make_ghosts(&walls, &x, &v, &h, &mut g);

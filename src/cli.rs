@@ -59,7 +59,13 @@ pub fn parse(words: &[String]) -> Result<Invocation, CliError> {
     let mut it = words.iter();
     let mode = match it.next().map(String::as_str) {
         None => return Err(CliError::NoMode),
-        Some("?") => return Ok(Invocation { mode: Mode::Help, input: None, path: None }),
+        Some("?") => {
+            return Ok(Invocation {
+                mode: Mode::Help,
+                input: None,
+                path: None,
+            })
+        }
         Some("b") => Mode::Module,
         Some("i") => Mode::Input,
         Some("s") => Mode::Setup,
@@ -90,7 +96,11 @@ pub fn parse(words: &[String]) -> Result<Invocation, CliError> {
     if path_words.len() > 1 {
         return Err(CliError::Extra(path_words[1].to_string(), usage));
     }
-    Ok(Invocation { mode, input, path: path_words.first().map(|p| PathBuf::from(p.as_str())) })
+    Ok(Invocation {
+        mode,
+        input,
+        path: path_words.first().map(|p| PathBuf::from(p.as_str())),
+    })
 }
 
 #[cfg(test)]
@@ -103,14 +113,26 @@ mod tests {
     fn manual_forms() {
         assert_eq!(p("?").unwrap().mode, Mode::Help);
         let i = p("i shock.inp").unwrap();
-        assert_eq!((i.mode, i.input.as_deref(), i.path.as_deref()), (Mode::Input, Some("shock.inp".as_ref()), None));
+        assert_eq!(
+            (i.mode, i.input.as_deref(), i.path.as_deref()),
+            (Mode::Input, Some("shock.inp".as_ref()), None)
+        );
         let s = p("s i shock.inp /tmp/x").unwrap();
-        assert_eq!((s.mode, s.path.as_deref()), (Mode::Setup, Some("/tmp/x".as_ref())));
+        assert_eq!(
+            (s.mode, s.path.as_deref()),
+            (Mode::Setup, Some("/tmp/x".as_ref()))
+        );
         let r = p("r").unwrap();
         assert_eq!((r.mode, r.input.clone()), (Mode::Restart, None));
         let b = p("b /home/rfs/data").unwrap();
-        assert_eq!((b.mode, b.path.as_deref()), (Mode::Module, Some("/home/rfs/data".as_ref())));
-        assert_eq!(p("d /data").unwrap().path.as_deref(), Some("/data".as_ref()));
+        assert_eq!(
+            (b.mode, b.path.as_deref()),
+            (Mode::Module, Some("/home/rfs/data".as_ref()))
+        );
+        assert_eq!(
+            p("d /data").unwrap().path.as_deref(),
+            Some("/data".as_ref())
+        );
     }
     #[test]
     fn errors() {

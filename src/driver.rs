@@ -74,10 +74,17 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
     };
     if problem.print_eos_table {
         let mut out = std::io::stdout().lock();
-        problem.materials.print_csv(&mut out).map_err(|e| DriverError::Module(format!("print_eos_table: {e}")))?;
+        problem
+            .materials
+            .print_csv(&mut out)
+            .map_err(|e| DriverError::Module(format!("print_eos_table: {e}")))?;
     }
     let data_dir = data_dir(inv, &problem)?;
-    let screen = if opts.quiet { ScreenMode::Quiet } else { ScreenMode::Normal };
+    let screen = if opts.quiet {
+        ScreenMode::Quiet
+    } else {
+        ScreenMode::Normal
+    };
     for w in &problem.warnings {
         eprintln!("{}: warning: {}", w.span, w.message);
     }
@@ -93,7 +100,10 @@ fn data_dir(inv: &Invocation, pr: &Problem) -> Result<PathBuf, DriverError> {
         (None, p) => PathBuf::from(p),
     };
     if !dir.is_dir() {
-        return Err(DriverError::DataDir { path: dir, msg: "no such folder".into() });
+        return Err(DriverError::DataDir {
+            path: dir,
+            msg: "no such folder".into(),
+        });
     }
     let probe = dir.join(format!(".sphc-write-test.{}", std::process::id()));
     match std::fs::write(&probe, b"") {
@@ -101,7 +111,10 @@ fn data_dir(inv: &Invocation, pr: &Problem) -> Result<PathBuf, DriverError> {
             let _ = std::fs::remove_file(&probe);
             Ok(dir)
         }
-        Err(e) => Err(DriverError::DataDir { path: dir, msg: format!("cannot write here: {e}") }),
+        Err(e) => Err(DriverError::DataDir {
+            path: dir,
+            msg: format!("cannot write here: {e}"),
+        }),
     }
 }
 
@@ -124,20 +137,36 @@ fn check_supported(pr: &Problem) -> Result<(), DriverError> {
     ];
     for (name, on) in checks {
         if on {
-            return Err(DriverError::Unsupported { what: format!("`{name}`"), span: span(name) });
+            return Err(DriverError::Unsupported {
+                what: format!("`{name}`"),
+                span: span(name),
+            });
         }
     }
     for b in &pr.boundaries {
         if b.kind != BoundaryKind::Reflect {
-            return Err(DriverError::Unsupported { what: format!("boundary type `{}`", b.kind.name()), span: b.span.clone() });
+            return Err(DriverError::Unsupported {
+                what: format!("boundary type `{}`", b.kind.name()),
+                span: b.span.clone(),
+            });
         }
     }
     for r in &pr.regions {
         if r.params.frozen.is_some() {
-            return Err(DriverError::Unsupported { what: format!("`frozen` (region '{}')", r.name), span: r.span.clone() });
+            return Err(DriverError::Unsupported {
+                what: format!("`frozen` (region '{}')", r.name),
+                span: r.span.clone(),
+            });
         }
-        if r.params.strength_model.as_deref().is_some_and(|s| s != "no_strength") {
-            return Err(DriverError::Unsupported { what: format!("strength (region '{}')", r.name), span: r.span.clone() });
+        if r.params
+            .strength_model
+            .as_deref()
+            .is_some_and(|s| s != "no_strength")
+        {
+            return Err(DriverError::Unsupported {
+                what: format!("strength (region '{}')", r.name),
+                span: r.span.clone(),
+            });
         }
     }
     Ok(())
@@ -179,14 +208,23 @@ pub fn walls(pr: &Problem, p: &Particles) -> Vec<Wall> {
     }
     for (a, &on) in pr.symmetry.iter().enumerate() {
         if on && a < dim && !out.iter().any(|w| w.axis == a && w.side == Side::Lo) {
-            out.push(Wall { axis: a, side: Side::Lo, pos: 0.0 });
+            out.push(Wall {
+                axis: a,
+                side: Side::Lo,
+                pos: 0.0,
+            });
         }
     }
     out
 }
 
 /// The fixed description of the run.
-pub fn spec_from_problem(pr: &Problem, p: &Particles, out_dir: &Path, screen: ScreenMode) -> Result<RunSpec, DriverError> {
+pub fn spec_from_problem(
+    pr: &Problem,
+    p: &Particles,
+    out_dir: &Path,
+    screen: ScreenMode,
+) -> Result<RunSpec, DriverError> {
     check_supported(pr)?;
     let q = &pr.params;
     let dim = q.dimension as usize;
@@ -214,7 +252,11 @@ pub fn spec_from_problem(pr: &Problem, p: &Particles, out_dir: &Path, screen: Sc
         courant: q.courant,
         first_step: 0.1,
     };
-    let (max_steps, restart_dumps) = if q.eos_test { (1, 1) } else { (q.max_steps as u64, q.restart_dumps) };
+    let (max_steps, restart_dumps) = if q.eos_test {
+        (1, 1)
+    } else {
+        (q.max_steps as u64, q.restart_dumps)
+    };
     Ok(RunSpec {
         problem_title: q.problem_title.clone(),
         run_title: q.run_title.clone(),
@@ -234,7 +276,12 @@ pub fn spec_from_problem(pr: &Problem, p: &Particles, out_dir: &Path, screen: Sc
 
 /// Set up, initialise and (unless `setup_only`) run a validated problem,
 /// writing everything into `dir`.
-pub fn run_problem(pr: &Problem, dir: &Path, screen: ScreenMode, setup_only: bool) -> Result<(), DriverError> {
+pub fn run_problem(
+    pr: &Problem,
+    dir: &Path,
+    screen: ScreenMode,
+    setup_only: bool,
+) -> Result<(), DriverError> {
     let mut timers = Timers::new();
     timers.start(T::Setup);
     let (mut p, summary) = crate::setup::make_particles(pr)?;
@@ -253,7 +300,14 @@ pub fn run_problem(pr: &Problem, dir: &Path, screen: ScreenMode, setup_only: boo
         plot_extra: pr.plot_vars.clone(),
         continuity: q.continuity,
     };
-    let mut out = Output::new(dir.to_path_buf(), screen, dump_opts, q.dump_digits == 3, crate::par::write_par(pr), p.len());
+    let mut out = Output::new(
+        dir.to_path_buf(),
+        screen,
+        dump_opts,
+        q.dump_digits == 3,
+        crate::par::write_par(pr),
+        p.len(),
+    );
     let n_regions = spec.region_names.len();
     let totals = Totals::of(&p, n_regions);
     let mut st = RunState {

@@ -22,7 +22,10 @@ struct Args {
 fn main() {
     let args = Args::parse();
     if let Some(n) = args.threads {
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
             eprintln!("sphc: cannot start {n} threads: {e}");
             std::process::exit(2);
         }

@@ -12,8 +12,11 @@ use crate::problem::Problem;
 use crate::script::{Deck, Item};
 
 /// (name, description, deck text).
-pub const MODULES: &[(&str, &str, &str)] =
-    &[("shock_mod", "the 4:1 shock tube of §4.1", include_str!("../inputs/shock.inp"))];
+pub const MODULES: &[(&str, &str, &str)] = &[(
+    "shock_mod",
+    "the 4:1 shock tube of §4.1",
+    include_str!("../inputs/shock.inp"),
+)];
 
 /// Read `input.inp`, find its module and apply the overrides.
 pub fn load_module_run(input: &Path, inputs_dir: Option<&Path>) -> Result<Problem, DriverError> {
@@ -27,7 +30,10 @@ pub fn load_module_run(input: &Path, inputs_dir: Option<&Path>) -> Result<Proble
         let known: Vec<&str> = MODULES.iter().map(|m| m.0).collect();
         return Err(DriverError::Input {
             path: input.to_path_buf(),
-            msg: format!("unknown module '{name}'; the built-in modules are: {}", known.join(", ")),
+            msg: format!(
+                "unknown module '{name}'; the built-in modules are: {}",
+                known.join(", ")
+            ),
         });
     };
     // blank out the module name but keep line numbers for messages
@@ -36,10 +42,22 @@ pub fn load_module_run(input: &Path, inputs_dir: Option<&Path>) -> Result<Proble
     rest.replace_range(offset..offset + name.len(), &" ".repeat(name.len()));
     let base = inputs_dir.map(|d| d.to_path_buf());
     let vocab = &crate::params::Vocab;
-    let module = crate::script::parse_str(deck_text, &format!("<module {name}>"), base.as_deref(), inputs_dir, vocab)
-        .map_err(crate::problem::LoadError::from)?;
-    let over = crate::script::parse_str(&rest, &input.display().to_string(), input.parent(), inputs_dir, vocab)
-        .map_err(crate::problem::LoadError::from)?;
+    let module = crate::script::parse_str(
+        deck_text,
+        &format!("<module {name}>"),
+        base.as_deref(),
+        inputs_dir,
+        vocab,
+    )
+    .map_err(crate::problem::LoadError::from)?;
+    let over = crate::script::parse_str(
+        &rest,
+        &input.display().to_string(),
+        input.parent(),
+        inputs_dir,
+        vocab,
+    )
+    .map_err(crate::problem::LoadError::from)?;
     let deck = merge(module, over);
     Ok(crate::problem::build_problem(&deck).map_err(crate::problem::LoadError::from)?)
 }
@@ -60,7 +78,19 @@ pub fn merge(mut module: Deck, over: Deck) -> Deck {
                 module.items[k] = item;
                 // any further copies in the module are dropped
                 let mut seen = false;
-                let keep: Vec<bool> = module.items.iter().map(|m| if same(m) { let first = !seen; seen = true; first } else { true }).collect();
+                let keep: Vec<bool> = module
+                    .items
+                    .iter()
+                    .map(|m| {
+                        if same(m) {
+                            let first = !seen;
+                            seen = true;
+                            first
+                        } else {
+                            true
+                        }
+                    })
+                    .collect();
                 let mut it = keep.iter();
                 module.items.retain(|_| *it.next().unwrap_or(&true));
             }

@@ -50,8 +50,24 @@ pub struct Output {
 }
 
 impl Output {
-    pub fn new(dir: PathBuf, screen: ScreenMode, dump_opts: DumpOptions, three_digit: bool, par_text: String, n: usize) -> Self {
-        Output { dir, screen, dump_opts, three_digit, par_text, n_particles: n, started: SystemTime::now(), history_started: false }
+    pub fn new(
+        dir: PathBuf,
+        screen: ScreenMode,
+        dump_opts: DumpOptions,
+        three_digit: bool,
+        par_text: String,
+        n: usize,
+    ) -> Self {
+        Output {
+            dir,
+            screen,
+            dump_opts,
+            three_digit,
+            par_text,
+            n_particles: n,
+            started: SystemTime::now(),
+            history_started: false,
+        }
     }
 
     pub fn every_step(&self) -> bool {
@@ -73,7 +89,14 @@ impl Output {
     }
 
     /// The status block of §2.3 for the step just taken.
-    pub fn screen_step(&self, spec: &RunSpec, p: &Particles, st: &RunState, t: &Totals, d: &StageDiag) {
+    pub fn screen_step(
+        &self,
+        spec: &RunSpec,
+        p: &Particles,
+        st: &RunState,
+        t: &Totals,
+        d: &StageDiag,
+    ) {
         if self.screen == ScreenMode::Quiet {
             return;
         }
@@ -122,8 +145,12 @@ impl Output {
 
     /// Columns of the history file.
     fn history_columns(spec: &RunSpec) -> Vec<String> {
-        let mut c: Vec<String> =
-            ["time", "step", "dt", "KE", "TE", "E", "V", "OM", "TM", "Echeck", "px", "py", "pz"].iter().map(|s| s.to_string()).collect();
+        let mut c: Vec<String> = [
+            "time", "step", "dt", "KE", "TE", "E", "V", "OM", "TM", "Echeck", "px", "py", "pz",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         for r in 1..=spec.region_names.len() {
             c.push(format!("ke_{r}"));
             c.push(format!("te_{r}"));
@@ -132,24 +159,40 @@ impl Output {
     }
 
     /// Append one history entry (writing the header first).
-    pub fn history(&mut self, spec: &RunSpec, st: &RunState, t: &Totals) -> Result<(), OutputError> {
+    pub fn history(
+        &mut self,
+        spec: &RunSpec,
+        st: &RunState,
+        t: &Totals,
+    ) -> Result<(), OutputError> {
         if spec.hist_dumps <= 0 {
             return Ok(());
         }
         let path = self.path("history");
         let cols = Self::history_columns(spec);
         if !self.history_started {
-            let mut units: Vec<String> =
-                ["s", "-", "s", "erg", "erg", "erg", "cm/s", "rad/s", "g", "%", "g*cm/s", "g*cm/s", "g*cm/s"].iter().map(|s| s.to_string()).collect();
+            let mut units: Vec<String> = [
+                "s", "-", "s", "erg", "erg", "erg", "cm/s", "rad/s", "g", "%", "g*cm/s", "g*cm/s",
+                "g*cm/s",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
             for _ in &spec.region_names {
                 units.push("erg".into());
                 units.push("erg".into());
             }
             let mut meta = vec![
                 ("code".to_string(), MetaValue::Str("sphc".into())),
-                ("code_version".to_string(), MetaValue::Str(env!("CARGO_PKG_VERSION").into())),
+                (
+                    "code_version".to_string(),
+                    MetaValue::Str(env!("CARGO_PKG_VERSION").into()),
+                ),
                 ("kind".to_string(), MetaValue::Str("history".into())),
-                ("dimension".to_string(), MetaValue::Int(spec.physics.dim as i64)),
+                (
+                    "dimension".to_string(),
+                    MetaValue::Int(spec.physics.dim as i64),
+                ),
                 ("unit_system".to_string(), MetaValue::Str("cgs".into())),
             ];
             meta.extend(self.meta(spec, st));
@@ -175,7 +218,11 @@ impl Output {
             row.push(*ke);
             row.push(*te);
         }
-        let line = cdat::format_row(&row, &cols, st.n_hist as usize).map_err(|e| OutputError::Dump { path: path.clone(), msg: e.to_string() })?;
+        let line =
+            cdat::format_row(&row, &cols, st.n_hist as usize).map_err(|e| OutputError::Dump {
+                path: path.clone(),
+                msg: e.to_string(),
+            })?;
         fsutil::append_line_synced(&path, &line)?;
         Ok(())
     }
@@ -185,7 +232,10 @@ impl Output {
     pub fn meta(&self, spec: &RunSpec, st: &RunState) -> Vec<(String, MetaValue)> {
         let s = &st.stepper;
         vec![
-            ("problem_title".into(), MetaValue::Str(spec.problem_title.clone())),
+            (
+                "problem_title".into(),
+                MetaValue::Str(spec.problem_title.clone()),
+            ),
             ("run_title".into(), MetaValue::Str(spec.run_title.clone())),
             ("time".into(), MetaValue::Num(st.time)),
             ("step".into(), MetaValue::Int(st.step as i64)),
@@ -203,36 +253,77 @@ impl Output {
         ]
     }
 
-    fn write_dump(&self, name: &str, p: &Particles, opts: &DumpOptions, meta: Vec<(String, MetaValue)>) -> Result<(), OutputError> {
+    fn write_dump(
+        &self,
+        name: &str,
+        p: &Particles,
+        opts: &DumpOptions,
+        meta: Vec<(String, MetaValue)>,
+    ) -> Result<(), OutputError> {
         let path = self.path(name);
-        let table: Table = dump::to_table(p, opts, meta).map_err(|e| OutputError::Dump { path: path.clone(), msg: e.to_string() })?;
+        let table: Table = dump::to_table(p, opts, meta).map_err(|e| OutputError::Dump {
+            path: path.clone(),
+            msg: e.to_string(),
+        })?;
         fsutil::write_atomic(&path, |w| cdat::write_table(w, &table))?;
         Ok(())
     }
 
     /// s.## and s.##.par (number st.n_restart).
-    pub fn restart_dump(&self, spec: &RunSpec, p: &Particles, st: &RunState) -> Result<(), OutputError> {
+    pub fn restart_dump(
+        &self,
+        spec: &RunSpec,
+        p: &Particles,
+        st: &RunState,
+    ) -> Result<(), OutputError> {
         let name = dump::dump_name("s", st.n_restart as usize, self.three_digit);
-        self.say(&format!("    ...writing restart file to {}...", self.path(&name).display()));
+        self.say(&format!(
+            "    ...writing restart file to {}...",
+            self.path(&name).display()
+        ));
         self.write_dump(&name, p, &self.dump_opts, self.meta(spec, st))?;
         let par = format!("{name}.par");
-        self.say(&format!("    ...writing param data to {}...done", self.path(&par).display()));
+        self.say(&format!(
+            "    ...writing param data to {}...done",
+            self.path(&par).display()
+        ));
         let text = self.par_text.clone();
         fsutil::write_atomic(&self.path(&par), |w| w.write_all(text.as_bytes()))?;
         Ok(())
     }
 
     /// p.## (number st.n_plot).
-    pub fn plot_dump(&self, spec: &RunSpec, p: &Particles, st: &RunState) -> Result<(), OutputError> {
+    pub fn plot_dump(
+        &self,
+        spec: &RunSpec,
+        p: &Particles,
+        st: &RunState,
+    ) -> Result<(), OutputError> {
         let name = dump::dump_name("p", st.n_plot as usize, self.three_digit);
-        self.say(&format!("    ...writing plot file to {}...done", self.path(&name).display()));
-        let opts = DumpOptions { plot: true, ..self.dump_opts.clone() };
+        self.say(&format!(
+            "    ...writing plot file to {}...done",
+            self.path(&name).display()
+        ));
+        let opts = DumpOptions {
+            plot: true,
+            ..self.dump_opts.clone()
+        };
         self.write_dump(&name, p, &opts, self.meta(spec, st))
     }
 
     /// status.txt (or status_final.txt): a short summary of the run.
-    pub fn status(&self, spec: &RunSpec, st: &RunState, t: &Totals, final_: bool) -> Result<(), OutputError> {
-        let name = if final_ { "status_final.txt" } else { "status.txt" };
+    pub fn status(
+        &self,
+        spec: &RunSpec,
+        st: &RunState,
+        t: &Totals,
+        final_: bool,
+    ) -> Result<(), OutputError> {
+        let name = if final_ {
+            "status_final.txt"
+        } else {
+            "status.txt"
+        };
         let text = format!(
             "problem_title = \"{}\"\nrun_title = \"{}\"\nstep = {}\ntime = {:e}\ndt = {:e}\nretries = {}\nmax_cou_mult = {:e}\nerr_tol = {:e}\nKE = {:e}\nTE = {:e}\nTM = {:e}\nEcheck_percent = {:e}\nrestart_dumps_written = {}\n",
             spec.problem_title,
@@ -254,10 +345,22 @@ impl Output {
     }
 
     /// The Finished block and CPU SUMMARY of §2.3, then status_final.txt and history_final.
-    pub fn finish(&self, spec: &RunSpec, st: &RunState, t: &Totals, timers: &Timers) -> Result<(), OutputError> {
+    pub fn finish(
+        &self,
+        spec: &RunSpec,
+        st: &RunState,
+        t: &Totals,
+        timers: &Timers,
+    ) -> Result<(), OutputError> {
         let clock = |tm: SystemTime| clock_string(tm);
         self.say("~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~~");
-        self.say(&format!(">>Finished {} : {}    On step = {}, code version {}", spec.problem_title, spec.run_title, st.step, env!("CARGO_PKG_VERSION")));
+        self.say(&format!(
+            ">>Finished {} : {}    On step = {}, code version {}",
+            spec.problem_title,
+            spec.run_title,
+            st.step,
+            env!("CARGO_PKG_VERSION")
+        ));
         self.say(&format!(
             "  Retries = {}, max-cou-mult = {:.2}, tol = {}, echk = {:.2}%",
             st.stepper.retries,
@@ -265,19 +368,40 @@ impl Output {
             fmt_e(spec.stepper.err_tol, 1),
             echeck(st, t)
         ));
-        self.say(&format!("  Started:  Problem time = {},  Clock time =  {}", fmt_e(0.0, 4), clock(self.started)));
-        self.say(&format!("  Finished: Problem time = {},  Clock time =  {}", fmt_e(st.time, 4), clock(SystemTime::now())));
+        self.say(&format!(
+            "  Started:  Problem time = {},  Clock time =  {}",
+            fmt_e(0.0, 4),
+            clock(self.started)
+        ));
+        self.say(&format!(
+            "  Finished: Problem time = {},  Clock time =  {}",
+            fmt_e(st.time, 4),
+            clock(SystemTime::now())
+        ));
         self.say("");
         self.say("        CPU SUMMARY");
         let total = timers.total().as_secs_f64();
         let psteps = st.step as f64 * self.n_particles as f64;
         let rate = if total > 0.0 { psteps / total } else { 0.0 };
-        self.say(&format!("    total time = {total:7.2} s     1/grind = {rate:.0} parts/s"));
+        self.say(&format!(
+            "    total time = {total:7.2} s     1/grind = {rate:.0} parts/s"
+        ));
         self.say("    -------------------------------------------------------");
         for (ph, secs) in timers.summary() {
-            let pct = if total > 0.0 { 100.0 * secs / total } else { 0.0 };
-            let tail = if ph == crate::timers::Phase::Other { " --> 100%" } else { "" };
-            self.say(&format!("    {:<10} = {secs:6.2} s {pct:5.1}%{tail}", ph.label()));
+            let pct = if total > 0.0 {
+                100.0 * secs / total
+            } else {
+                0.0
+            };
+            let tail = if ph == crate::timers::Phase::Other {
+                " --> 100%"
+            } else {
+                ""
+            };
+            self.say(&format!(
+                "    {:<10} = {secs:6.2} s {pct:5.1}%{tail}",
+                ph.label()
+            ));
         }
         self.say("    -------------------------------------------------------");
         self.say("->run terminated by finish - normal termination");
@@ -285,7 +409,10 @@ impl Output {
         self.status(spec, st, t, true)?;
         let hist = self.path("history");
         if hist.exists() {
-            let text = std::fs::read(&hist).map_err(|source| IoError::Open { path: hist.clone(), source })?;
+            let text = std::fs::read(&hist).map_err(|source| IoError::Open {
+                path: hist.clone(),
+                source,
+            })?;
             fsutil::write_atomic(&self.path("history_final"), |w| w.write_all(&text))?;
         }
         Ok(())
@@ -303,7 +430,10 @@ pub fn echeck(st: &RunState, t: &Totals) -> f64 {
 
 /// "hh:mm:ss dd Mon yyyy" (UTC).
 pub fn clock_string(t: SystemTime) -> String {
-    let secs = t.duration_since(SystemTime::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let secs = t
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
     let (days, rem) = (secs / 86400, secs % 86400);
     let (h, m, s) = (rem / 3600, (rem % 3600) / 60, rem % 60);
     // civil-from-days (Howard Hinnant)
@@ -316,7 +446,8 @@ pub fn clock_string(t: SystemTime) -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let mo = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + if mo <= 2 { 1 } else { 0 };
-    const MON: [&str; 12] = ["Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"];
+    const MON: [&str; 12] = [
+        "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
+    ];
     format!("{h:02}:{m:02}:{s:02} {d:02} {} {y}", MON[(mo - 1) as usize])
 }
-

@@ -13,9 +13,9 @@
 //! `docs/parameters.md` is generated from the tables by
 //! [`parameters_markdown`].
 
+use crate::eos::EOS_NAMES;
 use crate::materials::MATERIAL_FIELDS;
 use crate::particles::Vec3;
-use crate::problem::standin::EOS_NAMES;
 use crate::script::{Arg, Context, Span, Stmt, Value, Vocabulary};
 
 /// Type of a parameter's value, as written in a deck.

@@ -27,126 +27,8 @@ use crate::params::{
 use crate::particles::Vec3;
 use crate::script::{Arg, Block, BlockKind, Context, Deck, Item, Span, Stmt, Value};
 
-pub use standin::{builtin, make_eos, EosOptions};
-
-/// TEMPORARY stand-ins for `materials::builtin`, `eos::EosOptions`,
-/// `eos::make_eos` and `eos::EOS_NAMES`, which another branch provides. The
-/// names are the same, so the merge replaces this module by
-/// `use crate::materials::builtin; use crate::eos::{make_eos, EosOptions, EOS_NAMES};`.
-pub mod standin {
-    use std::sync::Arc;
-
-    use crate::eos::{Eos, EosError, Phase, Thermo};
-    use crate::materials::{Material, MaterialTable};
-
-    /// EOS names of §3.3–3.4.
-    pub const EOS_NAMES: &[&str] = &[
-        "pg", "linear", "usup", "grun", "won", "water", "moylan", "crush", "fabric", "granite",
-        "berrea", "jwl",
-    ];
-
-    /// Region options handed to an EOS constructor.
-    #[derive(Debug, Clone, PartialEq, Default)]
-    pub struct EosOptions {
-        pub gamma: Option<f64>,
-        pub mu: Option<f64>,
-        pub gammap: Option<f64>,
-        pub pmin: Option<f64>,
-        pub pmin_liq: Option<f64>,
-        pub porosity: Option<f64>,
-        pub p_elastic: Option<f64>,
-        pub p_crush: Option<f64>,
-        pub cshape: Option<f64>,
-        pub jwl: Option<[f64; 5]>,
-        pub cv: Option<f64>,
-    }
-
-    /// Two of the 24 built-in materials (§3.2), enough for the setup tests.
-    pub fn builtin() -> MaterialTable {
-        let pg = Material {
-            name: "pg".into(),
-            number: 1,
-            description: "Perfect Gas".into(),
-            ..Default::default()
-        };
-        let al = Material {
-            name: "al6061".into(),
-            number: 4,
-            description: "Aluminum 6061-T6".into(),
-            rho_0: 2.703,
-            cs_0: 5.24e5,
-            cv_0: 8.96e6,
-            tmelt: 855.0,
-            ..Default::default()
-        };
-        MaterialTable {
-            materials: vec![pg, al],
-            n_builtin: 2,
-        }
-    }
-
-    const R_GAS: f64 = 8.317e7;
-
-    #[derive(Debug)]
-    struct PerfectGas {
-        gamma: f64,
-        r_mu: f64,
-    }
-
-    impl Eos for PerfectGas {
-        fn name(&self) -> &'static str {
-            "pg"
-        }
-        fn from_rho_t(&self, rho: f64, t: f64, _hist: f64) -> Result<Thermo, EosError> {
-            let p = self.r_mu * rho * t;
-            let e = self.r_mu * t / (self.gamma - 1.0);
-            let cs = (self.gamma * p / rho).sqrt();
-            Ok(Thermo {
-                p,
-                e,
-                t,
-                cs,
-                phase: Phase::MolecGas,
-                hist: 0.0,
-            })
-        }
-        fn from_rho_e(&self, rho: f64, e: f64, _hist: f64) -> Thermo {
-            let t = (self.gamma - 1.0) * e / self.r_mu;
-            let p = self.r_mu * rho * t;
-            let cs = (self.gamma * p.max(0.0) / rho)
-                .sqrt()
-                .max(f64::MIN_POSITIVE);
-            Thermo {
-                p,
-                e,
-                t,
-                cs,
-                phase: Phase::MolecGas,
-                hist: 0.0,
-            }
-        }
-    }
-
-    /// Only `pg` until the EOS branch lands.
-    pub fn make_eos(name: &str, _m: &Material, o: &EosOptions) -> Result<Arc<dyn Eos>, EosError> {
-        if name != "pg" {
-            return Err(EosError::Invalid {
-                eos: "standin",
-                msg: format!("eos `{name}` is not built yet"),
-            });
-        }
-        let (Some(gamma), Some(mu)) = (o.gamma, o.mu) else {
-            return Err(EosError::Invalid {
-                eos: "pg",
-                msg: "pg needs gamma and mu in the region".into(),
-            });
-        };
-        Ok(Arc::new(PerfectGas {
-            gamma,
-            r_mu: R_GAS / mu,
-        }))
-    }
-}
+pub use crate::eos::{make_eos, EosOptions};
+pub use crate::materials::builtin;
 
 /// A face of the box: axis and side.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -874,14 +756,19 @@ fn resolve_region(
         gamma: rp.gamma,
         mu: rp.mu,
         gammap: rp.gammap,
-        pmin: rp.pmin,
-        pmin_liq: rp.pmin_liq,
-        porosity: rp.porosity,
+        pmin: rp.pmin.or(Some(pr.pmin)),
+        pmin_liq: rp.pmin_liq.or(Some(pr.pmin_liq)),
+        // crush-type EOSs track porosity; a region may give its density instead
+        porosity: rp.porosity.or_else(|| {
+            let crushable = matches!(eos_name.as_str(), "crush" | "fabric" | "granite" | "berrea");
+            (crushable && rp.density.is_some() && m.rho_0 > 0.0).then(|| 1.0 - density / m.rho_0)
+        }),
         p_elastic: rp.p_elastic,
         p_crush: rp.p_crush,
         cshape: rp.cshape,
         jwl: if eos_name == "jwl" { jwl } else { None },
         cv: rp.cv,
+        rho0: Some(density),
     };
     // Arc::from accepts a Box or an Arc, whichever the real make_eos returns.
     #[allow(clippy::useless_conversion)]

@@ -66,7 +66,11 @@ pub enum RunError {
     #[error(transparent)]
     Output(#[from] OutputError),
     #[error("particle {pnum} of region '{region}': {source}")]
-    SetupEos { pnum: u64, region: String, source: crate::eos::EosError },
+    SetupEos {
+        pnum: u64,
+        region: String,
+        source: crate::eos::EosError,
+    },
 }
 
 /// Totals printed on the energy lines and written to the history.
@@ -121,7 +125,11 @@ impl Totals {
                 l += p.m[i] * r.cross(&(p.s.v[i] - vc));
                 inertia += p.m[i] * r.norm_squared();
             }
-            t.omega = if inertia > 0.0 { l.norm() / inertia } else { 0.0 };
+            t.omega = if inertia > 0.0 {
+                l.norm() / inertia
+            } else {
+                0.0
+            };
         }
         t
     }
@@ -149,7 +157,12 @@ impl System for Rhs<'_> {
     type Error = PhysicsError;
 
     fn rates(&mut self, t: f64, y: &Evolved) -> Result<Evaluation, PhysicsError> {
-        let c = Consts { m: self.m, region: self.region, pnum: self.pnum, hist: self.hist };
+        let c = Consts {
+            m: self.m,
+            region: self.region,
+            pnum: self.pnum,
+            hist: self.hist,
+        };
         let r = evaluate(self.cfg, c, t, y, self.scratch, self.timers);
         self.timers.start(T::Step);
         r
@@ -246,7 +259,12 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
     }
     let mut scratch = Scratch::default();
     let rho = {
-        let c = Consts { m: &p.m, region: &p.region, pnum: &p.pnum, hist: &p.eos_hist };
+        let c = Consts {
+            m: &p.m,
+            region: &p.region,
+            pnum: &p.pnum,
+            hist: &p.eos_hist,
+        };
         crate::physics::density(cfg, c, 0.0, &p.s, &mut scratch, timers)?
     };
     timers.start(T::Eos);
@@ -255,7 +273,11 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
         let eos = &cfg.region_eos[p.region[i] as usize];
         let th = eos
             .from_rho_t(rho, p.t[i], p.eos_hist[i])
-            .map_err(|source| RunError::SetupEos { pnum: p.pnum[i], region: spec.region_names[p.region[i] as usize].clone(), source })?;
+            .map_err(|source| RunError::SetupEos {
+                pnum: p.pnum[i],
+                region: spec.region_names[p.region[i] as usize].clone(),
+                source,
+            })?;
         p.s.e[i] = th.e;
         p.rho[i] = rho;
     }
@@ -263,7 +285,12 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
         smooth_energy(spec, p, &mut scratch, timers)?;
     }
     // the derived fields of the initial state, as the run will compute them
-    let c = Consts { m: &p.m, region: &p.region, pnum: &p.pnum, hist: &p.eos_hist };
+    let c = Consts {
+        m: &p.m,
+        region: &p.region,
+        pnum: &p.pnum,
+        hist: &p.eos_hist,
+    };
     let ev = evaluate(cfg, c, 0.0, &p.s, &mut scratch, timers)?;
     commit(p, &ev);
     timers.stop();
@@ -272,7 +299,12 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
 
 /// One kernel-weighted smoothing pass of the specific energy over each
 /// particle's neighbours of the same region (smooth_vars, §4.1).
-fn smooth_energy(spec: &RunSpec, p: &mut Particles, _scratch: &mut Scratch, _timers: &mut Timers) -> Result<(), RunError> {
+fn smooth_energy(
+    spec: &RunSpec,
+    p: &mut Particles,
+    _scratch: &mut Scratch,
+    _timers: &mut Timers,
+) -> Result<(), RunError> {
     use crate::kernel::Kernel;
     use crate::tree::{neighbour_lists, Tree};
     let cfg = &spec.physics;
@@ -289,7 +321,8 @@ fn smooth_energy(spec: &RunSpec, p: &mut Particles, _scratch: &mut Scratch, _tim
                 if p.region[j] != p.region[i] {
                     continue;
                 }
-                let w = k.w((p.s.x[i] - p.s.x[j]).norm(), 0.5 * (p.s.h[i] + p.s.h[j])) * p.m[j] / p.rho[j];
+                let w = k.w((p.s.x[i] - p.s.x[j]).norm(), 0.5 * (p.s.h[i] + p.s.h[j])) * p.m[j]
+                    / p.rho[j];
                 num += w * p.s.e[j];
                 den += w;
             }
@@ -327,7 +360,16 @@ pub fn run(
     let mut cs = p.cs.clone();
     let mut scratch = Scratch::default();
     let mut k1 = {
-        let mut rhs = Rhs { cfg, m: &m, region: &region, pnum: &pnum, hist: &hist, cs: &cs, scratch: &mut scratch, timers };
+        let mut rhs = Rhs {
+            cfg,
+            m: &m,
+            region: &region,
+            pnum: &pnum,
+            hist: &hist,
+            cs: &cs,
+            scratch: &mut scratch,
+            timers,
+        };
         rhs.rates(st.time, &y)?
     };
     while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
@@ -335,9 +377,27 @@ pub fn run(
             .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
             .min(spec.max_time);
         let report = {
-            let mut rhs = Rhs { cfg, m: &m, region: &region, pnum: &pnum, hist: &hist, cs: &cs, scratch: &mut scratch, timers };
+            let mut rhs = Rhs {
+                cfg,
+                m: &m,
+                region: &region,
+                pnum: &pnum,
+                hist: &hist,
+                cs: &cs,
+                scratch: &mut scratch,
+                timers,
+            };
             rhs.timers.start(T::Step);
-            stepper::step(&mut rhs, &spec.stepper, &mut st.stepper, st.time, &mut y, &mut k1, &mut y_tmp, t_next_dump - st.time)
+            stepper::step(
+                &mut rhs,
+                &spec.stepper,
+                &mut st.stepper,
+                st.time,
+                &mut y,
+                &mut k1,
+                &mut y_tmp,
+                t_next_dump - st.time,
+            )
         };
         let report = report.map_err(|e| match e {
             StepError::System(e) => RunError::Physics(e),
@@ -358,10 +418,15 @@ pub fn run(
 
         timers.start(T::Io);
         let totals = Totals::of(p, n_regions);
-        let hist_due = st.time >= next_time(spec.max_time, spec.hist_dumps, st.n_hist) * (1.0 - 1e-12);
-        let restart_due = st.time >= next_time(spec.max_time, spec.restart_dumps, st.n_restart) * (1.0 - 1e-12);
-        let plot_due = st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12);
+        let hist_due =
+            st.time >= next_time(spec.max_time, spec.hist_dumps, st.n_hist) * (1.0 - 1e-12);
         let finished = st.time >= spec.max_time * (1.0 - 1e-12) || st.step >= spec.max_steps;
+        // a run that stops (max_time or max_steps) always leaves its final state in a dump
+        let restart_due = (finished && spec.restart_dumps > 0)
+            || st.time
+                >= next_time(spec.max_time, spec.restart_dumps, st.n_restart) * (1.0 - 1e-12);
+        let plot_due =
+            st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12);
         if restart_due || plot_due || finished || out.every_step() {
             out.screen_step(spec, p, st, &totals, &k1.diag);
         }

@@ -54,7 +54,13 @@ pub trait System {
     /// Evaluate the time derivatives at (t, y).
     fn rates(&mut self, t: f64, y: &Self::State) -> Result<Self::Rates, Self::Error>;
     /// y + dt Σ c_k r_k, written into `out`.
-    fn combine(&self, y: &Self::State, dt: f64, terms: &[(f64, &Self::Rates)], out: &mut Self::State);
+    fn combine(
+        &self,
+        y: &Self::State,
+        dt: f64,
+        terms: &[(f64, &Self::Rates)],
+        out: &mut Self::State,
+    );
     /// Relative size of the error dt Σ e_k r_k for a step from y (dimensionless;
     /// compared with err_tol).
     fn error_norm(&self, y: &Self::State, dt: f64, terms: &[(f64, &Self::Rates)]) -> f64;
@@ -92,7 +98,13 @@ pub struct StepperState {
 
 impl Default for StepperState {
     fn default() -> Self {
-        StepperState { dt: 0.0, dt_fact: 1.0, no_grow: false, retries: 0, max_cou_mult: 0.0 }
+        StepperState {
+            dt: 0.0,
+            dt_fact: 1.0,
+            no_grow: false,
+            retries: 0,
+            max_cou_mult: 0.0,
+        }
     }
 }
 
@@ -113,8 +125,15 @@ pub struct StepReport {
 pub enum StepError<E> {
     #[error(transparent)]
     System(E),
-    #[error("time step fell to {dt:.3e} s after {retries} retries at t = {t:.6e} s (error {error:.3e})")]
-    TooSmall { dt: f64, t: f64, retries: u32, error: f64 },
+    #[error(
+        "time step fell to {dt:.3e} s after {retries} retries at t = {t:.6e} s (error {error:.3e})"
+    )]
+    TooSmall {
+        dt: f64,
+        t: f64,
+        retries: u32,
+        error: f64,
+    },
 }
 
 /// The largest change of dt in one adjustment, and the smallest.
@@ -160,9 +179,13 @@ where
     let mut retries = 0u32;
     loop {
         sys.combine(y, dt_try, &[(A21, k1)], y_tmp);
-        let k2 = sys.rates(t + C2 * dt_try, y_tmp).map_err(StepError::System)?;
+        let k2 = sys
+            .rates(t + C2 * dt_try, y_tmp)
+            .map_err(StepError::System)?;
         sys.combine(y, dt_try, &[(A31, k1), (A32, &k2)], y_tmp);
-        let k3 = sys.rates(t + C3 * dt_try, y_tmp).map_err(StepError::System)?;
+        let k3 = sys
+            .rates(t + C3 * dt_try, y_tmp)
+            .map_err(StepError::System)?;
         sys.combine(y, dt_try, &[(B1, k1), (B2, &k2), (B3, &k3)], y_tmp);
         // The stage at the new state; a failure here (e.g. a negative
         // density) is treated as a rejected step when error control is on.
@@ -176,17 +199,30 @@ where
             Err(_) => (f64::INFINITY, None),
         };
         let ratio = error / cfg.err_tol;
-        let rk_fact = if error > 0.0 { (TARGET / ratio).cbrt() } else { MAX_GROW };
+        let rk_fact = if error > 0.0 {
+            (TARGET / ratio).cbrt()
+        } else {
+            MAX_GROW
+        };
         if cfg.error_control && !(ratio <= 1.5) {
             // retry smaller
             retries += 1;
             st.retries += 1;
             st.no_grow = true;
-            let f = if rk_fact.is_finite() { rk_fact.clamp(MIN_SHRINK, 0.9) } else { MIN_SHRINK };
+            let f = if rk_fact.is_finite() {
+                rk_fact.clamp(MIN_SHRINK, 0.9)
+            } else {
+                MIN_SHRINK
+            };
             dt_try *= f;
             dt = dt_try;
             if dt_try < MIN_DT_FRACTION * dt_phys || retries > MAX_RETRIES {
-                return Err(StepError::TooSmall { dt: dt_try, t, retries, error });
+                return Err(StepError::TooSmall {
+                    dt: dt_try,
+                    t,
+                    retries,
+                    error,
+                });
             }
             continue;
         }
@@ -218,7 +254,12 @@ where
         st.no_grow = cfg.error_control && (retries > 0 || ratio >= 0.7);
         st.dt_fact = if st.dt > 0.0 { next / st.dt } else { 1.0 };
         st.dt = next;
-        return Ok(StepReport { dt: dt_try, error, cou_mult: cou, retries });
+        return Ok(StepReport {
+            dt: dt_try,
+            error,
+            cou_mult: cou,
+            retries,
+        });
     }
 }
 
@@ -236,7 +277,12 @@ mod tests {
         let c = [0.0, C2, C3, 1.0];
         let b = [B1, B2, B3, 0.0];
         let bs = [533.0 / 2106.0, 0.0, 800.0 / 1053.0, -1.0 / 78.0];
-        let a = [[0.0; 4], [A21, 0.0, 0.0, 0.0], [A31, A32, 0.0, 0.0], [B1, B2, B3, 0.0]];
+        let a = [
+            [0.0; 4],
+            [A21, 0.0, 0.0, 0.0],
+            [A31, A32, 0.0, 0.0],
+            [B1, B2, B3, 0.0],
+        ];
         for (i, row) in a.iter().enumerate() {
             let s: f64 = row.iter().sum();
             assert!((s - c[i]).abs() < ORDER_TOL, "row sum {i}");
@@ -281,15 +327,34 @@ mod tests {
     }
 
     fn integrate(tol: f64, t_end: f64) -> (f64, u64, usize, usize, f64) {
-        let mut sys = Decay { lambda: -1.0, evals: 0 };
+        let mut sys = Decay {
+            lambda: -1.0,
+            evals: 0,
+        };
         // a cap far above the steps the tolerance allows, so only the error rules
-        let cfg = StepperConfig { err_tol: tol, error_control: true, max_cou_mult: 100.0, courant: 0.5, first_step: 0.1 };
+        let cfg = StepperConfig {
+            err_tol: tol,
+            error_control: true,
+            max_cou_mult: 100.0,
+            courant: 0.5,
+            first_step: 0.1,
+        };
         let mut st = StepperState::default();
         let (mut t, mut y, mut tmp) = (0.0, 1.0, 0.0);
         let mut k = sys.rates(0.0, &y).unwrap();
         let mut steps = 0;
         while t < t_end {
-            let r = step(&mut sys, &cfg, &mut st, t, &mut y, &mut k, &mut tmp, t_end - t).unwrap();
+            let r = step(
+                &mut sys,
+                &cfg,
+                &mut st,
+                t,
+                &mut y,
+                &mut k,
+                &mut tmp,
+                t_end - t,
+            )
+            .unwrap();
             t += r.dt;
             steps += 1;
         }
@@ -309,7 +374,10 @@ mod tests {
         // (Σ b a c = 0.16622 vs 1/6), so its true error is the z⁴ term that
         // the estimate barely sees: the global error runs tens of tol.
         const GLOBAL_ERR_FACTOR: f64 = 100.0;
-        assert!(e3 < GLOBAL_ERR_FACTOR * 1e-3 && e5 < GLOBAL_ERR_FACTOR * 1e-5, "{e3} {e5}");
+        assert!(
+            e3 < GLOBAL_ERR_FACTOR * 1e-3 && e5 < GLOBAL_ERR_FACTOR * 1e-5,
+            "{e3} {e5}"
+        );
         assert!(e5 < e3 / 10.0);
         // an estimate of order dt³–dt⁴ means steps scale as tol^(1/3)…tol^(1/4)
         let ratio = dt3 / dt5;
@@ -326,8 +394,17 @@ mod tests {
     #[test]
     fn stiff_start_is_retried_not_accepted() {
         // a first step far too large must be redone, and the retry counted
-        let mut sys = Decay { lambda: -1.0, evals: 0 };
-        let cfg = StepperConfig { err_tol: 1e-6, error_control: true, max_cou_mult: 5.0, courant: 0.5, first_step: 5.0 };
+        let mut sys = Decay {
+            lambda: -1.0,
+            evals: 0,
+        };
+        let cfg = StepperConfig {
+            err_tol: 1e-6,
+            error_control: true,
+            max_cou_mult: 5.0,
+            courant: 0.5,
+            first_step: 5.0,
+        };
         let mut st = StepperState::default();
         let (mut y, mut tmp) = (1.0, 0.0);
         let mut k = sys.rates(0.0, &y).unwrap();

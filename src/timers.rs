@@ -63,7 +63,11 @@ impl Default for Timers {
 
 impl Timers {
     pub fn new() -> Self {
-        Timers { acc: [Duration::ZERO; 10], current: None, began: Instant::now() }
+        Timers {
+            acc: [Duration::ZERO; 10],
+            current: None,
+            began: Instant::now(),
+        }
     }
     fn idx(p: Phase) -> usize {
         Phase::ALL.iter().position(|&q| q == p).unwrap_or(9)
@@ -92,10 +96,22 @@ impl Timers {
     /// (phase, seconds) with `other` = total − named phases.
     pub fn summary(&self) -> Vec<(Phase, f64)> {
         let total = self.total().as_secs_f64();
-        let named: f64 = Phase::ALL[..9].iter().map(|&p| self.get(p).as_secs_f64()).sum();
+        let named: f64 = Phase::ALL[..9]
+            .iter()
+            .map(|&p| self.get(p).as_secs_f64())
+            .sum();
         Phase::ALL
             .iter()
-            .map(|&p| (p, if p == Phase::Other { (total - named).max(0.0) } else { self.get(p).as_secs_f64() }))
+            .map(|&p| {
+                (
+                    p,
+                    if p == Phase::Other {
+                        (total - named).max(0.0)
+                    } else {
+                        self.get(p).as_secs_f64()
+                    },
+                )
+            })
             .collect()
     }
 }

@@ -190,8 +190,9 @@ fn region_never_built_is_a_warning() {
 
 #[test]
 fn material_without_density_needs_one() {
-    let d = "set_region a\n material pg\n eos pg\n gamma = 1.4\n mu = 1\nend_region\n";
-    assert_msg(d, "t.inp:1:1", &["density"]);
+    // an added material starts with every constant 0, so no rho_0 to fall back on
+    let d = "add_material gas\n cv_0 = 1e7\nend_material\nset_region a\n material gas\n eos pg\n gamma = 1.4\n mu = 1\nend_region\n";
+    assert_msg(d, "t.inp:4:1", &["density"]);
 }
 
 #[test]

@@ -129,11 +129,14 @@ fn shipped_decks_parse() {
     let decks = decks();
     assert!(decks.len() >= 2, "units.inp and eos_test.inp are shipped");
     for (path, _) in &decks {
-        // syntax with the test vocabulary, then the whole deck with the real one
-        parse_file(path.as_ref(), Some(&inputs_dir()), &TestVocab)
-            .unwrap_or_else(|e| panic!("{path}: {e}"));
-        if !path.ends_with("units.inp") {
-            sphc::problem::load(path.as_ref(), Some(&inputs_dir())).unwrap_or_else(|e| panic!("{path}: {e}"));
+        // units.inp is a library of variables; every other deck must load
+        // through the real vocabulary and the problem builder
+        if path.ends_with("units.inp") {
+            parse_file(path.as_ref(), Some(&inputs_dir()), &sphc::params::Vocab)
+                .unwrap_or_else(|e| panic!("{path}: {e}"));
+        } else {
+            sphc::problem::load(path.as_ref(), Some(&inputs_dir()))
+                .unwrap_or_else(|e| panic!("{path}: {e}"));
         }
     }
 }

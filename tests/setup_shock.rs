@@ -43,7 +43,8 @@ fn shock_tube_counts_and_mass() {
     assert!(p.t.iter().all(|&t| t == 300.0));
     assert!(p.rho[..200].iter().all(|&r| r == 4.0) && p.rho[200..].iter().all(|&r| r == 1.0));
     // h = h_inp (1.2) x spacing 0.002
-    assert!((sum.h_min - 0.0024).abs() < POS_TOL && (sum.h_max - 0.0024).abs() < POS_TOL);
+    // h = h_inp (default 1) × spacing 0.002 cm
+    assert!((sum.h_min - 0.002).abs() < POS_TOL && (sum.h_max - 0.002).abs() < POS_TOL);
     assert!(p.s.x.iter().all(|x| x.y == 0.0 && x.z == 0.0));
     let text = sum.to_string();
     assert!(

@@ -68,9 +68,23 @@ impl Phase {
     /// The phase with this code, if any.
     pub fn from_code(code: i32) -> Option<Phase> {
         use Phase::*;
-        [Fractured, Damaged, Crushed, Plastic, Solid, Melting, Liquid, Vaporizing, MolecGas, Dissociating, AtomicGas, Ionizing, FullyIonized]
-            .into_iter()
-            .find(|p| p.code() == code)
+        [
+            Fractured,
+            Damaged,
+            Crushed,
+            Plastic,
+            Solid,
+            Melting,
+            Liquid,
+            Vaporizing,
+            MolecGas,
+            Dissociating,
+            AtomicGas,
+            Ionizing,
+            FullyIonized,
+        ]
+        .into_iter()
+        .find(|p| p.code() == code)
     }
     /// Vapour or hotter: the states in which `h_vary` applies (§1.3).
     pub fn is_vapor(self) -> bool {

@@ -78,7 +78,12 @@ pub struct Evaluation {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PhysicsError {
     #[error("particle {pnum} has non-finite or non-positive {what} = {value:e} at t = {t:e} s")]
-    BadValue { pnum: u64, what: &'static str, value: f64, t: f64 },
+    BadValue {
+        pnum: u64,
+        what: &'static str,
+        value: f64,
+        t: f64,
+    },
 }
 
 /// Per-particle constants the physics reads.
@@ -123,7 +128,13 @@ fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &
     scratch.h.extend_from_slice(&s.h);
     scratch.h.extend_from_slice(&g.h);
     let tree = Tree::build(&scratch.pos, &scratch.h, cfg.dim);
-    scratch.nl = neighbour_lists(&tree, &scratch.pos, &scratch.h, s.len(), cfg.kernel.support());
+    scratch.nl = neighbour_lists(
+        &tree,
+        &scratch.pos,
+        &scratch.h,
+        s.len(),
+        cfg.kernel.support(),
+    );
 }
 
 /// Density by the sum of masses (eq. 2) over the lists in `scratch`.
@@ -137,7 +148,11 @@ fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -
             let mut sum = m[i] * k.w(0.0, s.h[i]);
             for &j in nl.of(i) {
                 let j = j as usize;
-                let mj = if j < n { m[j] } else { m[g.src[j - n] as usize] };
+                let mj = if j < n {
+                    m[j]
+                } else {
+                    m[g.src[j - n] as usize]
+                };
                 sum += mj * k.w((pos[i] - pos[j]).norm(), 0.5 * (s.h[i] + hall[j]));
             }
             sum
@@ -164,7 +179,12 @@ pub fn density(
     };
     for (i, &r) in rho.iter().enumerate() {
         if !(r > 0.0 && r.is_finite()) {
-            return Err(PhysicsError::BadValue { pnum: c.pnum[i], what: "density", value: r, t });
+            return Err(PhysicsError::BadValue {
+                pnum: c.pnum[i],
+                what: "density",
+                value: r,
+                t,
+            });
         }
     }
     Ok(rho)
@@ -207,8 +227,17 @@ pub fn evaluate(
     };
     for i in 0..n {
         if !(d.p[i].is_finite() && d.cs[i] > 0.0 && d.cs[i].is_finite()) {
-            let (what, value) = if d.p[i].is_finite() { ("sound speed", d.cs[i]) } else { ("pressure", d.p[i]) };
-            return Err(PhysicsError::BadValue { pnum: c.pnum[i], what, value, t });
+            let (what, value) = if d.p[i].is_finite() {
+                ("sound speed", d.cs[i])
+            } else {
+                ("pressure", d.p[i])
+            };
+            return Err(PhysicsError::BadValue {
+                pnum: c.pnum[i],
+                what,
+                value,
+                t,
+            });
         }
     }
 
@@ -222,10 +251,21 @@ pub fn evaluate(
     let bal = |j: usize| if cfg.balsara { balsara[src(j)] } else { 1.0 };
 
     // --- forces ---
-    let pp = PairParams { av_alpha: cfg.av_alpha, av_beta: cfg.av_beta, alt_pressure: cfg.alt_pressure };
+    let pp = PairParams {
+        av_alpha: cfg.av_alpha,
+        av_beta: cfg.av_beta,
+        alt_pressure: cfg.alt_pressure,
+    };
     let side = |j: usize| {
         let q = src(j);
-        Side { m: c.m[q], rho: d.rho[q], p: d.p[q], cs: d.cs[q], v: vel(j), balsara: bal(j) }
+        Side {
+            m: c.m[q],
+            rho: d.rho[q],
+            p: d.p[q],
+            cs: d.cs[q],
+            v: vel(j),
+            balsara: bal(j),
+        }
     };
     let acc: Vec<Acc> = (0..n)
         .into_par_iter()
@@ -241,7 +281,13 @@ pub fn evaluate(
                 }
                 let h = 0.5 * (s.h[i] + hall[j]);
                 let (w, dw) = k.w_dw(r, h);
-                let geom = PairGeom { dx, r, h, w, grad: dx * (dw / r) };
+                let geom = PairGeom {
+                    dx,
+                    r,
+                    h,
+                    w,
+                    grad: dx * (dw / r),
+                };
                 let tm = hydro_pair(&a, &side(j), &geom, &pp);
                 out.dv += tm.dv;
                 out.de += tm.de;
@@ -262,7 +308,11 @@ pub fn evaluate(
     timers.start(T::Compute);
     let dim = cfg.dim as f64;
     let mut rates = Rates::zeros(n, cfg.continuity);
-    let mut diag = StageDiag { dt_hy: f64::INFINITY, dt_fl: f64::INFINITY, ..Default::default() };
+    let mut diag = StageDiag {
+        dt_hy: f64::INFINITY,
+        dt_fl: f64::INFINITY,
+        ..Default::default()
+    };
     d.visc = Vec::with_capacity(n);
     d.rhodelv = Vec::with_capacity(n);
     d.a = Vec::with_capacity(n);
@@ -300,7 +350,11 @@ pub fn evaluate(
         }
     }
     timers.stop();
-    Ok(Evaluation { rates, derived: d, diag })
+    Ok(Evaluation {
+        rates,
+        derived: d,
+        diag,
+    })
 }
 
 /// Balsara's switch f_i = |∇·v| / (|∇·v| + |∇×v| + 1e-4 c/h) from SPH

@@ -39,7 +39,11 @@ pub struct PairGeom {
 impl PairGeom {
     /// The same pair seen from j: dx and ∇W change sign.
     pub fn reversed(&self) -> PairGeom {
-        PairGeom { dx: -self.dx, grad: -self.grad, ..*self }
+        PairGeom {
+            dx: -self.dx,
+            grad: -self.grad,
+            ..*self
+        }
     }
 }
 
@@ -129,11 +133,31 @@ mod tests {
     const ROUNDOFF: f64 = 1e-12;
 
     fn sides() -> (Side, Side, PairGeom) {
-        let a = Side { m: 0.3, rho: 2.0, p: 5.0, cs: 3.0, v: Vec3::new(1.0, -0.5, 0.2), balsara: 0.7 };
-        let b = Side { m: 0.7, rho: 1.1, p: 1.5, cs: 1.2, v: Vec3::new(-0.4, 0.3, 0.0), balsara: 0.9 };
+        let a = Side {
+            m: 0.3,
+            rho: 2.0,
+            p: 5.0,
+            cs: 3.0,
+            v: Vec3::new(1.0, -0.5, 0.2),
+            balsara: 0.7,
+        };
+        let b = Side {
+            m: 0.7,
+            rho: 1.1,
+            p: 1.5,
+            cs: 1.2,
+            v: Vec3::new(-0.4, 0.3, 0.0),
+            balsara: 0.9,
+        };
         let dx = Vec3::new(0.3, 0.1, -0.2);
         let r = dx.norm();
-        let g = PairGeom { dx, r, h: 0.5, w: 0.1, grad: -2.0 * dx / r };
+        let g = PairGeom {
+            dx,
+            r,
+            h: 0.5,
+            w: 0.1,
+            grad: -2.0 * dx / r,
+        };
         (a, b, g)
     }
 
@@ -156,15 +180,31 @@ mod tests {
 
     #[test]
     fn symmetric_form_conserves_momentum_and_energy() {
-        check_conservation(PairParams { av_alpha: 1.0, av_beta: 1.0, alt_pressure: false });
-        check_conservation(PairParams { av_alpha: 1.0, av_beta: 1.0, alt_pressure: true });
-        check_conservation(PairParams { av_alpha: 0.0, av_beta: 0.0, alt_pressure: false });
+        check_conservation(PairParams {
+            av_alpha: 1.0,
+            av_beta: 1.0,
+            alt_pressure: false,
+        });
+        check_conservation(PairParams {
+            av_alpha: 1.0,
+            av_beta: 1.0,
+            alt_pressure: true,
+        });
+        check_conservation(PairParams {
+            av_alpha: 0.0,
+            av_beta: 0.0,
+            alt_pressure: false,
+        });
     }
 
     #[test]
     fn symmetric_form_is_two_one_sided_calls() {
         let (a, b, g) = sides();
-        let pp = PairParams { av_alpha: 1.0, av_beta: 2.0, alt_pressure: false };
+        let pp = PairParams {
+            av_alpha: 1.0,
+            av_beta: 2.0,
+            alt_pressure: false,
+        };
         let (ta, tb) = hydro_pair_sym(&a, &b, &g, &pp);
         assert_eq!(ta, hydro_pair(&a, &b, &g, &pp));
         assert_eq!(tb, hydro_pair(&b, &a, &g.reversed(), &pp));
@@ -173,7 +213,11 @@ mod tests {
     #[test]
     fn viscosity_acts_only_on_approach() {
         let (a, mut b, g) = sides();
-        let pp = PairParams { av_alpha: 1.0, av_beta: 1.0, alt_pressure: false };
+        let pp = PairParams {
+            av_alpha: 1.0,
+            av_beta: 1.0,
+            alt_pressure: false,
+        };
         // a moves towards b (v_ab · x_ab < 0 for this geometry)
         assert!((a.v - b.v).dot(&g.dx) > 0.0);
         assert_eq!(viscosity(&a, &b, &g, &pp), (0.0, 0.0));
