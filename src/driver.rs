@@ -332,6 +332,8 @@ pub fn run_problem(
     if spec.plot_dumps > 0 {
         out.plot_dump(&spec, &p, &st)?;
     }
+    out.banner(&spec);
+    out.end_step();
     if setup_only {
         out.status(&spec, &st, &totals, false)?;
         return Ok(());

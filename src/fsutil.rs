@@ -59,13 +59,29 @@ pub fn write_atomic<E>(
 where
     E: Into<Box<dyn std::error::Error + Send + Sync>>,
 {
+    write_replace(path, true, f)
+}
+
+/// As [`write_atomic`]; with `sync = false` the fsyncs are skipped. The
+/// rename still makes the replacement atomic for readers and safe against
+/// the process being killed (the kernel holds the data); only an operating
+/// system crash or power loss could then lose the new contents. Used for
+/// small, frequently rewritten files (status.txt).
+pub fn write_replace<E>(
+    path: &Path,
+    sync: bool,
+    f: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
+) -> Result<(), IoError>
+where
+    E: Into<Box<dyn std::error::Error + Send + Sync>>,
+{
     let tmp = temp_path(path);
     let file = File::create(&tmp).map_err(|source| IoError::Create {
         path: path.to_path_buf(),
         tmp: tmp.clone(),
         source,
     })?;
-    let result = fill_and_sync(path, file, f);
+    let result = fill_and_sync(path, file, sync, f);
     let result = result.and_then(|()| {
         fs::rename(&tmp, path).map_err(|source| IoError::Rename {
             path: path.to_path_buf(),
@@ -78,13 +94,16 @@ where
         let _ = fs::remove_file(&tmp);
         return result;
     }
-    sync_parent(path);
+    if sync {
+        sync_parent(path);
+    }
     Ok(())
 }
 
 fn fill_and_sync<E>(
     path: &Path,
     file: File,
+    sync: bool,
     f: impl FnOnce(&mut BufWriter<File>) -> Result<(), E>,
 ) -> Result<(), IoError>
 where
@@ -102,7 +121,10 @@ where
     let file = w
         .into_inner()
         .map_err(|e| write_err("write")(e.into_error()))?;
-    file.sync_all().map_err(write_err("fsync"))
+    if sync {
+        file.sync_all().map_err(write_err("fsync"))?;
+    }
+    Ok(())
 }
 
 /// Make the rename itself durable where the platform allows it; a failure

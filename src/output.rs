@@ -47,6 +47,8 @@ pub struct Output {
     pub n_particles: usize,
     started: SystemTime,
     history_started: bool,
+    /// A status block was printed this step: announce the files written.
+    announce: bool,
 }
 
 impl Output {
@@ -67,7 +69,19 @@ impl Output {
             n_particles: n,
             started: SystemTime::now(),
             history_started: false,
+            announce: true,
         }
+    }
+
+    /// Called after each step: later file notices are not announced until the next status block.
+    pub fn end_step(&mut self) {
+        self.announce = false;
+    }
+
+    /// The dump-count line of §2.3: `---TITLE : RUN  (restart / plot)---`,
+    /// the counts being the dumps requested (negative: none).
+    pub fn banner(&self, spec: &RunSpec) {
+        self.say(&format!("---{} : {}  ({} / {})---", spec.problem_title, spec.run_title, spec.restart_dumps, spec.plot_dumps));
     }
 
     pub fn every_step(&self) -> bool {
@@ -90,7 +104,7 @@ impl Output {
 
     /// The status block of §2.3 for the step just taken.
     pub fn screen_step(
-        &self,
+        &mut self,
         spec: &RunSpec,
         p: &Particles,
         st: &RunState,
@@ -100,6 +114,7 @@ impl Output {
         if self.screen == ScreenMode::Quiet {
             return;
         }
+        self.announce = true;
         let pn = |i: usize| p.pnum.get(i).copied().unwrap_or(0);
         println!(
             ">>>STEP {}, N={}, TIME={}, DT={}, visc={}/{}/{}",
@@ -224,6 +239,10 @@ impl Output {
                 msg: e.to_string(),
             })?;
         fsutil::append_line_synced(&path, &line)?;
+        if self.announce {
+            self.say(&format!("    ...appending data to {}...done", path.display()));
+        }
+
         Ok(())
     }
 
@@ -340,7 +359,8 @@ impl Output {
             echeck(st, t),
             st.n_restart
         );
-        fsutil::write_atomic(&self.path(name), |w| w.write_all(text.as_bytes()))?;
+        // rewritten at every dump: atomic, but not worth an fsync
+        fsutil::write_replace(&self.path(name), final_, |w| w.write_all(text.as_bytes()))?;
         Ok(())
     }
 

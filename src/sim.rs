@@ -445,6 +445,7 @@ pub fn run(
         if restart_due || finished {
             out.status(spec, st, &totals, false)?;
         }
+        out.end_step();
         timers.stop();
     }
     Ok(())
