@@ -236,7 +236,8 @@ pub fn spec_from_problem(
     let physics = PhysicsConfig {
         dim,
         kernel,
-        continuity: q.continuity,
+        // eos_test evaluates the EOS at exactly the densities it was given (§3.6)
+        continuity: q.continuity || q.eos_test,
         alt_pressure: q.alt_pressure_term,
         av_alpha: q.av_alpha,
         av_beta: q.av_beta,
@@ -298,7 +299,7 @@ pub fn run_problem(
         dump_rad: q.dump_rad,
         plot: false,
         plot_extra: pr.plot_vars.clone(),
-        continuity: q.continuity,
+        continuity: spec.physics.continuity,
     };
     let mut out = Output::new(
         dir.to_path_buf(),

@@ -81,7 +81,10 @@ impl Output {
     /// The dump-count line of §2.3: `---TITLE : RUN  (restart / plot)---`,
     /// the counts being the dumps requested (negative: none).
     pub fn banner(&self, spec: &RunSpec) {
-        self.say(&format!("---{} : {}  ({} / {})---", spec.problem_title, spec.run_title, spec.restart_dumps, spec.plot_dumps));
+        self.say(&format!(
+            "---{} : {}  ({} / {})---",
+            spec.problem_title, spec.run_title, spec.restart_dumps, spec.plot_dumps
+        ));
     }
 
     pub fn every_step(&self) -> bool {
@@ -240,7 +243,10 @@ impl Output {
             })?;
         fsutil::append_line_synced(&path, &line)?;
         if self.announce {
-            self.say(&format!("    ...appending data to {}...done", path.display()));
+            self.say(&format!(
+                "    ...appending data to {}...done",
+                path.display()
+            ));
         }
 
         Ok(())

@@ -136,6 +136,27 @@ pub enum StepError<E> {
     },
 }
 
+/// The three new stages of one try from (t, y) with step dt; returns the
+/// rates at the new state (left in `y_new`) and the error norm.
+fn stages<S: System>(
+    sys: &mut S,
+    t: f64,
+    dt: f64,
+    y: &S::State,
+    k1: &S::Rates,
+    y_new: &mut S::State,
+) -> Result<(S::Rates, f64), S::Error> {
+    use tableau::*;
+    sys.combine(y, dt, &[(A21, k1)], y_new);
+    let k2 = sys.rates(t + C2 * dt, y_new)?;
+    sys.combine(y, dt, &[(A31, k1), (A32, &k2)], y_new);
+    let k3 = sys.rates(t + C3 * dt, y_new)?;
+    sys.combine(y, dt, &[(B1, k1), (B2, &k2), (B3, &k3)], y_new);
+    let k4 = sys.rates(t + dt, y_new)?;
+    let e = sys.error_norm(y, dt, &[(E1, k1), (E2, &k2), (E3, &k3), (E4, &k4)]);
+    Ok((k4, e))
+}
+
 /// The largest change of dt in one adjustment, and the smallest.
 const MAX_GROW: f64 = 1.5;
 const MIN_SHRINK: f64 = 0.2;
@@ -163,7 +184,6 @@ pub fn step<S: System>(
 where
     S::State: Clone,
 {
-    use tableau::*;
     let dt_phys = sys.physics_dt(k1);
     let cap = cfg.max_cou_mult * dt_phys;
     let mut dt = if !cfg.error_control {
@@ -178,23 +198,10 @@ where
     let mut dt_try = if clipped { dt_limit } else { dt };
     let mut retries = 0u32;
     loop {
-        sys.combine(y, dt_try, &[(A21, k1)], y_tmp);
-        let k2 = sys
-            .rates(t + C2 * dt_try, y_tmp)
-            .map_err(StepError::System)?;
-        sys.combine(y, dt_try, &[(A31, k1), (A32, &k2)], y_tmp);
-        let k3 = sys
-            .rates(t + C3 * dt_try, y_tmp)
-            .map_err(StepError::System)?;
-        sys.combine(y, dt_try, &[(B1, k1), (B2, &k2), (B3, &k3)], y_tmp);
-        // The stage at the new state; a failure here (e.g. a negative
-        // density) is treated as a rejected step when error control is on.
-        let k4 = sys.rates(t + dt_try, y_tmp);
-        let (error, k4) = match k4 {
-            Ok(k4) => {
-                let e = sys.error_norm(y, dt_try, &[(E1, k1), (E2, &k2), (E3, &k3), (E4, &k4)]);
-                (e, Some(k4))
-            }
+        // A stage that fails (e.g. a negative density) is a rejected step
+        // under error control: the step is redone smaller.
+        let (error, k4) = match stages(sys, t, dt_try, y, k1, y_tmp) {
+            Ok((k4, e)) => (e, Some(k4)),
             Err(e) if !cfg.error_control => return Err(StepError::System(e)),
             Err(_) => (f64::INFINITY, None),
         };

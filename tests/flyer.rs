@@ -33,7 +33,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn shocked_state(deck: &str, material: &str, v_flyer: f64) -> ((f64, f64), (f64, f64)) {
     let text = std::fs::read_to_string(inputs().join(deck)).unwrap();
     // stop at the second of the deck's ten dumps: both shocks still in the plates
-    let text = text.replace("max_time = 1.0e-6", "max_time = 0.2e-6").replace("restart_dumps = 10", "restart_dumps = 2");
+    let text = text
+        .replace("max_time = 1.0e-6", "max_time = 0.2e-6")
+        .replace("restart_dumps = 10", "restart_dumps = 2");
     let pr = sphc::problem::load_str(&text, deck, Some(&inputs())).unwrap();
     let dir = scratch(deck);
     sphc::driver::run_problem(&pr, &dir, ScreenMode::Quiet, false).unwrap();
@@ -47,7 +49,9 @@ fn shocked_state(deck: &str, material: &str, v_flyer: f64) -> ((f64, f64), (f64,
     let x_if = up * t;
     let half = 0.25 * (us - up) * t;
     let p = &d.particles;
-    let sel: Vec<usize> = (0..p.len()).filter(|&i| (p.s.x[i].x - x_if).abs() < half).collect();
+    let sel: Vec<usize> = (0..p.len())
+        .filter(|&i| (p.s.x[i].x - x_if).abs() < half)
+        .collect();
     assert!(sel.len() > 20, "enough particles in the shocked zone");
     let p_num = median(sel.iter().map(|&i| p.p[i]).collect());
     let u_num = median(sel.iter().map(|&i| p.s.v[i].x).collect());
@@ -59,7 +63,10 @@ fn shocked_state(deck: &str, material: &str, v_flyer: f64) -> ((f64, f64), (f64,
 fn aluminium_at_1_km_s_gives_its_hugoniot_pressure() {
     let ((p, u), (p_h, up)) = shocked_state("flyer_al.inp", "al6061", 1.0e5);
     let err = (p - p_h).abs() / p_h;
-    assert!(err < HUGONIOT_TOL, "P = {p:e} vs Hugoniot {p_h:e} ({err:e})");
+    assert!(
+        err < HUGONIOT_TOL,
+        "P = {p:e} vs Hugoniot {p_h:e} ({err:e})"
+    );
     assert!((u - up).abs() / up < UP_TOL, "up = {u} vs {up}");
     // the issue quotes about 8.3 GPa; the built-in constants give 8.14 GPa
     assert!((p_h / 8.3e10 - 1.0).abs() < HUGONIOT_TOL, "{p_h:e}");
@@ -69,6 +76,9 @@ fn aluminium_at_1_km_s_gives_its_hugoniot_pressure() {
 fn copper_at_2_km_s_gives_its_hugoniot_pressure() {
     let ((p, u), (p_h, up)) = shocked_state("flyer_cu.inp", "cu", 2.0e5);
     let err = (p - p_h).abs() / p_h;
-    assert!(err < HUGONIOT_TOL, "P = {p:e} vs Hugoniot {p_h:e} ({err:e})");
+    assert!(
+        err < HUGONIOT_TOL,
+        "P = {p:e} vs Hugoniot {p_h:e} ({err:e})"
+    );
     assert!((u - up).abs() / up < UP_TOL, "up = {u} vs {up}");
 }
