@@ -36,8 +36,8 @@ pub enum DriverError {
     Input { path: PathBuf, msg: String },
     #[error("{0}")]
     Module(String),
-    #[error("restarts (`sphc r`) are not in this version of sphc yet: run the deck again with `sphc i FILE`")]
-    RestartNotYet,
+    #[error("{}: {msg}", path.display())]
+    Restart { path: PathBuf, msg: String },
 }
 
 /// Options from the command line beyond the positional words.
@@ -62,7 +62,8 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
         return Ok(());
     }
     if inv.mode == Mode::Restart {
-        return Err(DriverError::RestartNotYet);
+        let screen = if opts.quiet { ScreenMode::Quiet } else { ScreenMode::Normal };
+        return crate::restart::restart(inv, screen);
     }
     let inputs = inputs_dir();
     let problem = match (&inv.input, inv.mode) {

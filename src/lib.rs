@@ -16,6 +16,7 @@ pub mod params;
 pub mod particles;
 pub mod physics;
 pub mod problem;
+pub mod restart;
 pub mod script;
 pub mod setup;
 pub mod sim;

@@ -73,6 +73,35 @@ impl Output {
         }
     }
 
+    /// Continue an existing history file: keep its header and first `rows`
+    /// rows (those written up to the dump a restart starts from), drop the rest.
+    pub fn resume_history(&mut self, rows: usize) -> Result<(), OutputError> {
+        let path = self.path("history");
+        let text = std::fs::read_to_string(&path).map_err(|source| IoError::Open { path: path.clone(), source })?;
+        let mut kept = String::with_capacity(text.len());
+        let mut data_rows = 0;
+        for (k, line) in text.lines().enumerate() {
+            let is_row = k > 0 && !line.starts_with('#');
+            if is_row {
+                if data_rows == rows {
+                    break;
+                }
+                data_rows += 1;
+            }
+            kept.push_str(line);
+            kept.push('\n');
+        }
+        if data_rows < rows {
+            return Err(OutputError::Dump {
+                path,
+                msg: format!("has {data_rows} rows, but the restart dump was written after {rows}: the history does not belong to this run"),
+            });
+        }
+        fsutil::write_atomic(&path, |w| w.write_all(kept.as_bytes()))?;
+        self.history_started = true;
+        Ok(())
+    }
+
     /// Called after each step: later file notices are not announced until the next status block.
     pub fn end_step(&mut self) {
         self.announce = false;

@@ -1,0 +1,195 @@
+//! Restarts (manual §2.5): continue a run from `rs`, `rs.par` and `s.00` in
+//! the data folder, bit for bit.
+//!
+//! * `rs.par` holds every parameter and is what the continued run uses (a
+//!   user may edit it); `max_time`, `debug` and `debug_part` may be overridden
+//!   by the input file of `sphc r i FILE` (only if that file sets them).
+//! * `rs` is a restart dump s.##: the particles in full precision and, in its
+//!   header, the run state (time, step, the stepper's dt, dt_fact, no-grow
+//!   flag and retries, dump counters, E₀ of Echeck).
+//! * `s.00` gives the initial frame: walls are placed from it exactly as in
+//!   the original run, and `rs` must describe the same particles.
+//! * The history file is cut back to the rows written up to the dump, then
+//!   continued; the dump restarted from is rewritten as read.
+//!
+//! Nothing is recomputed differently: the rates at the restored state are a
+//! pure function of that state, so every later step, dump and history row is
+//! identical to the uninterrupted run's.
+
+use std::path::{Path, PathBuf};
+
+use crate::cdat::MetaValue;
+use crate::cli::Invocation;
+use crate::driver::{inputs_dir, DriverError};
+use crate::dump::{self, DumpOptions, LoadedDump};
+use crate::output::{Output, ScreenMode};
+use crate::problem::Problem;
+use crate::sim::{self, RunState, Totals};
+use crate::stepper::StepperState;
+use crate::timers::{Phase as T, Timers};
+
+/// The parameters an input file may override on restart (§2.5).
+pub const OVERRIDABLE: [&str; 3] = ["max_time", "debug", "debug_part"];
+
+fn err(path: &Path, msg: impl Into<String>) -> DriverError {
+    DriverError::Restart { path: path.to_path_buf(), msg: msg.into() }
+}
+
+fn meta<'a>(d: &'a LoadedDump, path: &Path, key: &str) -> Result<&'a MetaValue, DriverError> {
+    d.meta
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v)
+        .ok_or_else(|| err(path, format!("missing run-state key `{key}` in the header (is this a restart dump s.## of sphc?)")))
+}
+
+fn meta_f64(d: &LoadedDump, path: &Path, key: &str) -> Result<f64, DriverError> {
+    match meta(d, path, key)? {
+        MetaValue::Num(x) => Ok(*x),
+        MetaValue::Int(i) => Ok(*i as f64),
+        other => Err(err(path, format!("`{key}` should be a number, found {other:?}"))),
+    }
+}
+
+fn meta_i64(d: &LoadedDump, path: &Path, key: &str) -> Result<i64, DriverError> {
+    match meta(d, path, key)? {
+        MetaValue::Int(i) => Ok(*i),
+        other => Err(err(path, format!("`{key}` should be an integer, found {other:?}"))),
+    }
+}
+
+fn meta_bool(d: &LoadedDump, path: &Path, key: &str) -> Result<bool, DriverError> {
+    match meta(d, path, key)? {
+        MetaValue::Bool(b) => Ok(*b),
+        other => Err(err(path, format!("`{key}` should be true or false, found {other:?}"))),
+    }
+}
+
+/// The run state saved in a restart dump's header.
+pub fn run_state(d: &LoadedDump, path: &Path) -> Result<RunState, DriverError> {
+    match meta(d, path, "kind")? {
+        MetaValue::Str(k) if k == "restart" => {}
+        other => return Err(err(path, format!("not a restart dump (kind = {other:?})"))),
+    }
+    let nonneg = |key: &str| -> Result<u64, DriverError> {
+        let v = meta_i64(d, path, key)?;
+        u64::try_from(v).map_err(|_| err(path, format!("`{key}` = {v} is negative")))
+    };
+    Ok(RunState {
+        time: meta_f64(d, path, "time")?,
+        step: nonneg("step")?,
+        stepper: StepperState {
+            dt: meta_f64(d, path, "dt")?,
+            dt_fact: meta_f64(d, path, "dt_fact")?,
+            no_grow: meta_bool(d, path, "no_grow")?,
+            retries: nonneg("retries")?,
+            max_cou_mult: meta_f64(d, path, "max_cou_mult")?,
+        },
+        n_restart: meta_i64(d, path, "n_restart")?,
+        n_plot: meta_i64(d, path, "n_plot")?,
+        n_hist: meta_i64(d, path, "n_hist")?,
+        e0: meta_f64(d, path, "e0")?,
+        last_error: meta_f64(d, path, "last_error")?,
+        last_cou_mult: meta_f64(d, path, "last_cou_mult")?,
+    })
+}
+
+/// `rs` must hold the particles of `s.00` (same numbers, masses and regions, in order).
+fn check_matches(rs: &LoadedDump, s00: &LoadedDump, rs_path: &Path) -> Result<(), DriverError> {
+    let (a, b) = (&rs.particles, &s00.particles);
+    if rs.dim != s00.dim {
+        return Err(err(rs_path, format!("rs is {}D but s.00 is {}D: they are not from the same run", rs.dim, s00.dim)));
+    }
+    if a.len() != b.len() {
+        return Err(err(rs_path, format!("rs has {} particles but s.00 has {}: they are not from the same run", a.len(), b.len())));
+    }
+    for i in 0..a.len() {
+        if a.pnum[i] != b.pnum[i] || a.m[i].to_bits() != b.m[i].to_bits() || a.region[i] != b.region[i] {
+            return Err(err(
+                rs_path,
+                format!("particle {} of rs (pnum {}) does not match s.00 (pnum {}): they are not from the same run", i + 1, a.pnum[i], b.pnum[i]),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The restart's problem: rs.par, with the overridable parameters the input file sets.
+fn problem(dir: &Path, input: Option<&Path>) -> Result<Problem, DriverError> {
+    let inputs = inputs_dir();
+    let par = dir.join("rs.par");
+    if !par.is_file() {
+        return Err(err(&par, "missing: copy the parameter file of the dump to restart from (s.NN.par) to rs.par (docs/restart.md)"));
+    }
+    let mut pr = crate::problem::load(&par, inputs.as_deref())?;
+    if let Some(input) = input {
+        let deck = crate::problem::load(input, inputs.as_deref())?;
+        for name in OVERRIDABLE {
+            if deck.spans.contains_key(name) {
+                match name {
+                    "max_time" => pr.params.max_time = deck.params.max_time,
+                    "debug" => pr.params.debug = deck.params.debug,
+                    _ => pr.params.debug_part = deck.params.debug_part,
+                }
+            }
+        }
+    }
+    Ok(pr)
+}
+
+/// `sphc r [i FILE] [PATH]`.
+pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> {
+    let dir: PathBuf = inv.path.clone().unwrap_or_else(|| PathBuf::from("."));
+    let mut timers = Timers::new();
+    timers.start(T::Setup);
+    let pr = problem(&dir, inv.input.as_deref())?;
+    let rs_path = dir.join("rs");
+    let s00_path = dir.join("s.00");
+    for (p, what) in [(&rs_path, "the dump to restart from (copy s.NN to rs)"), (&s00_path, "the initial dump of the run")] {
+        if !p.is_file() {
+            return Err(err(p, format!("missing: {what}")));
+        }
+    }
+    let rs = dump::read_dump(&rs_path).map_err(|e| err(&rs_path, e.to_string()))?;
+    let s00 = dump::read_dump(&s00_path).map_err(|e| err(&s00_path, e.to_string()))?;
+    check_matches(&rs, &s00, &rs_path)?;
+    if rs.dim != pr.params.dimension as usize {
+        return Err(err(&rs_path, format!("rs is {}D but rs.par says dimension = {}", rs.dim, pr.params.dimension)));
+    }
+    let mut st = run_state(&rs, &rs_path)?;
+    let mut p = rs.particles;
+    let spec = crate::driver::spec_from_problem(&pr, &s00.particles, &dir, screen)?;
+    if spec.physics.continuity && p.s.rho.len() != p.len() {
+        return Err(err(&rs_path, "continuity = true in rs.par, but rs has no rho_evolved column"));
+    }
+    if !spec.physics.continuity {
+        p.s.rho.clear();
+    }
+    let q = &pr.params;
+    let dump_opts = DumpOptions {
+        dim: spec.physics.dim,
+        dump_eos: q.dump_eos,
+        dump_accel: q.dump_accel,
+        dump_rad: q.dump_rad,
+        plot: false,
+        plot_extra: pr.plot_vars.clone(),
+        continuity: spec.physics.continuity,
+    };
+    let mut out = Output::new(dir.clone(), screen, dump_opts, q.dump_digits == 3, crate::par::write_par(&pr), p.len());
+    if spec.hist_dumps > 0 {
+        // the rows up to the dump: the initial entry and n_hist more
+        out.resume_history((st.n_hist + 1) as usize)?;
+    }
+    if screen != ScreenMode::Quiet {
+        println!(">>>RESTART from {} at STEP {}, TIME={}", rs_path.display(), st.step, crate::fmt::fmt_e(st.time, 3));
+    }
+    timers.start(T::Io);
+    out.restart_dump(&spec, &p, &st)?;
+    out.banner(&spec);
+    out.end_step();
+    sim::run(&spec, &mut p, &mut st, &mut out, &mut timers)?;
+    timers.stop();
+    let totals = Totals::of(&p, spec.region_names.len());
+    out.finish(&spec, &st, &totals, &timers)?;
+    Ok(())
+}
