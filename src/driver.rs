@@ -100,9 +100,14 @@ fn data_dir(inv: &Invocation, pr: &Problem) -> Result<PathBuf, DriverError> {
         (None, p) => PathBuf::from(p),
     };
     if !dir.is_dir() {
+        let msg = if dir.exists() {
+            "not a folder (expected a folder for the dumps, found a file)"
+        } else {
+            "no such folder (expected an existing folder for the dumps)"
+        };
         return Err(DriverError::DataDir {
             path: dir,
-            msg: "no such folder".into(),
+            msg: msg.into(),
         });
     }
     let probe = dir.join(format!(".sphc-write-test.{}", std::process::id()));
