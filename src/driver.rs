@@ -66,7 +66,17 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
     }
     let inputs = inputs_dir();
     let problem = match (&inv.input, inv.mode) {
-        (Some(file), _) => crate::problem::load(file, inputs.as_deref())?,
+        (Some(file), _) => {
+            // checked here so the message is about the input file, not a deck line
+            if !file.is_file() {
+                return Err(DriverError::Input {
+                    path: file.clone(),
+                    msg: "cannot read the input file: expected an existing deck file (sphc i FILE)"
+                        .into(),
+                });
+            }
+            crate::problem::load(file, inputs.as_deref())?
+        }
         (None, _) => {
             let dir = inv.path.clone().unwrap_or_else(|| PathBuf::from("."));
             crate::modules::load_module_run(&dir.join("input.inp"), inputs.as_deref())?
