@@ -90,10 +90,11 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
             .map_err(|e| DriverError::Module(format!("print_eos_table: {e}")))?;
     }
     let data_dir = data_dir(inv, &problem)?;
-    let screen = if opts.quiet {
-        ScreenMode::Quiet
-    } else {
-        ScreenMode::Normal
+    // `sphc d` (§2.2 debug run) shows the status block at every step
+    let screen = match (opts.quiet, inv.mode) {
+        (true, _) => ScreenMode::Quiet,
+        (false, Mode::Debug) => ScreenMode::EveryStep,
+        (false, _) => ScreenMode::Normal,
     };
     for w in &problem.warnings {
         eprintln!("{}: warning: {}", w.span, w.message);
