@@ -67,7 +67,17 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
     }
     let inputs = inputs_dir();
     let problem = match (&inv.input, inv.mode) {
-        (Some(file), _) => crate::problem::load(file, inputs.as_deref())?,
+        (Some(file), _) => {
+            // checked here so the message is about the input file, not a deck line
+            if !file.is_file() {
+                return Err(DriverError::Input {
+                    path: file.clone(),
+                    msg: "cannot read the input file: expected an existing deck file (sphc i FILE)"
+                        .into(),
+                });
+            }
+            crate::problem::load(file, inputs.as_deref())?
+        }
         (None, _) => {
             let dir = inv.path.clone().unwrap_or_else(|| PathBuf::from("."));
             crate::modules::load_module_run(&dir.join("input.inp"), inputs.as_deref())?
@@ -81,10 +91,11 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
             .map_err(|e| DriverError::Module(format!("print_eos_table: {e}")))?;
     }
     let data_dir = data_dir(inv, &problem)?;
-    let screen = if opts.quiet {
-        ScreenMode::Quiet
-    } else {
-        ScreenMode::Normal
+    // `sphc d` (§2.2 debug run) shows the status block at every step
+    let screen = match (opts.quiet, inv.mode) {
+        (true, _) => ScreenMode::Quiet,
+        (false, Mode::Debug) => ScreenMode::EveryStep,
+        (false, _) => ScreenMode::Normal,
     };
     for w in &problem.warnings {
         eprintln!("{}: warning: {}", w.span, w.message);
@@ -101,9 +112,14 @@ fn data_dir(inv: &Invocation, pr: &Problem) -> Result<PathBuf, DriverError> {
         (None, p) => PathBuf::from(p),
     };
     if !dir.is_dir() {
+        let msg = if dir.exists() {
+            "not a folder (expected a folder for the dumps, found a file)"
+        } else {
+            "no such folder (expected an existing folder for the dumps)"
+        };
         return Err(DriverError::DataDir {
             path: dir,
-            msg: "no such folder".into(),
+            msg: msg.into(),
         });
     }
     let probe = dir.join(format!(".sphc-write-test.{}", std::process::id()));
