@@ -62,7 +62,11 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
         return Ok(());
     }
     if inv.mode == Mode::Restart {
-        let screen = if opts.quiet { ScreenMode::Quiet } else { ScreenMode::Normal };
+        let screen = if opts.quiet {
+            ScreenMode::Quiet
+        } else {
+            ScreenMode::Normal
+        };
         return crate::restart::restart(inv, screen);
     }
     let inputs = inputs_dir();
@@ -101,7 +105,13 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<(), DriverError> {
         eprintln!("{}: warning: {}", w.span, w.message);
     }
     let setup_only = inv.mode == Mode::Setup;
-    run_problem(&problem, &data_dir, screen, setup_only)
+    run_problem_with(
+        &problem,
+        &data_dir,
+        screen,
+        setup_only,
+        inv.mode == Mode::Debug,
+    )
 }
 
 /// The data folder: command-line PATH, else the deck's `path`, else `.`; it must exist and be writable.
@@ -289,6 +299,8 @@ pub fn spec_from_problem(
         out_dir: out_dir.to_path_buf(),
         screen,
         smooth_vars: q.smooth_vars as u32,
+        debug: q.debug,
+        debug_part: q.debug_part as u64,
     })
 }
 
@@ -300,13 +312,25 @@ pub fn run_problem(
     screen: ScreenMode,
     setup_only: bool,
 ) -> Result<(), DriverError> {
+    run_problem_with(pr, dir, screen, setup_only, false)
+}
+
+/// As [`run_problem`]; `debug` turns the debug traces on whatever the deck says (`sphc d`).
+pub fn run_problem_with(
+    pr: &Problem,
+    dir: &Path,
+    screen: ScreenMode,
+    setup_only: bool,
+    debug: bool,
+) -> Result<(), DriverError> {
     let mut timers = Timers::new();
     timers.start(T::Setup);
     let (mut p, summary) = crate::setup::make_particles(pr)?;
     if screen != ScreenMode::Quiet {
         println!("{summary}");
     }
-    let spec = spec_from_problem(pr, &p, dir, screen)?;
+    let mut spec = spec_from_problem(pr, &p, dir, screen)?;
+    spec.debug |= debug;
     sim::initialise(&spec, &mut p, &mut timers)?;
     let q = &pr.params;
     let dump_opts = DumpOptions {

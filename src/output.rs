@@ -77,7 +77,10 @@ impl Output {
     /// rows (those written up to the dump a restart starts from), drop the rest.
     pub fn resume_history(&mut self, rows: usize) -> Result<(), OutputError> {
         let path = self.path("history");
-        let text = std::fs::read_to_string(&path).map_err(|source| IoError::Open { path: path.clone(), source })?;
+        let text = std::fs::read_to_string(&path).map_err(|source| IoError::Open {
+            path: path.clone(),
+            source,
+        })?;
         let mut kept = String::with_capacity(text.len());
         let mut data_rows = 0;
         for (k, line) in text.lines().enumerate() {

@@ -32,7 +32,10 @@ use crate::timers::{Phase as T, Timers};
 pub const OVERRIDABLE: [&str; 3] = ["max_time", "debug", "debug_part"];
 
 fn err(path: &Path, msg: impl Into<String>) -> DriverError {
-    DriverError::Restart { path: path.to_path_buf(), msg: msg.into() }
+    DriverError::Restart {
+        path: path.to_path_buf(),
+        msg: msg.into(),
+    }
 }
 
 fn meta<'a>(d: &'a LoadedDump, path: &Path, key: &str) -> Result<&'a MetaValue, DriverError> {
@@ -47,21 +50,30 @@ fn meta_f64(d: &LoadedDump, path: &Path, key: &str) -> Result<f64, DriverError> 
     match meta(d, path, key)? {
         MetaValue::Num(x) => Ok(*x),
         MetaValue::Int(i) => Ok(*i as f64),
-        other => Err(err(path, format!("`{key}` should be a number, found {other:?}"))),
+        other => Err(err(
+            path,
+            format!("`{key}` should be a number, found {other:?}"),
+        )),
     }
 }
 
 fn meta_i64(d: &LoadedDump, path: &Path, key: &str) -> Result<i64, DriverError> {
     match meta(d, path, key)? {
         MetaValue::Int(i) => Ok(*i),
-        other => Err(err(path, format!("`{key}` should be an integer, found {other:?}"))),
+        other => Err(err(
+            path,
+            format!("`{key}` should be an integer, found {other:?}"),
+        )),
     }
 }
 
 fn meta_bool(d: &LoadedDump, path: &Path, key: &str) -> Result<bool, DriverError> {
     match meta(d, path, key)? {
         MetaValue::Bool(b) => Ok(*b),
-        other => Err(err(path, format!("`{key}` should be true or false, found {other:?}"))),
+        other => Err(err(
+            path,
+            format!("`{key}` should be true or false, found {other:?}"),
+        )),
     }
 }
 
@@ -98,13 +110,29 @@ pub fn run_state(d: &LoadedDump, path: &Path) -> Result<RunState, DriverError> {
 fn check_matches(rs: &LoadedDump, s00: &LoadedDump, rs_path: &Path) -> Result<(), DriverError> {
     let (a, b) = (&rs.particles, &s00.particles);
     if rs.dim != s00.dim {
-        return Err(err(rs_path, format!("rs is {}D but s.00 is {}D: they are not from the same run", rs.dim, s00.dim)));
+        return Err(err(
+            rs_path,
+            format!(
+                "rs is {}D but s.00 is {}D: they are not from the same run",
+                rs.dim, s00.dim
+            ),
+        ));
     }
     if a.len() != b.len() {
-        return Err(err(rs_path, format!("rs has {} particles but s.00 has {}: they are not from the same run", a.len(), b.len())));
+        return Err(err(
+            rs_path,
+            format!(
+                "rs has {} particles but s.00 has {}: they are not from the same run",
+                a.len(),
+                b.len()
+            ),
+        ));
     }
     for i in 0..a.len() {
-        if a.pnum[i] != b.pnum[i] || a.m[i].to_bits() != b.m[i].to_bits() || a.region[i] != b.region[i] {
+        if a.pnum[i] != b.pnum[i]
+            || a.m[i].to_bits() != b.m[i].to_bits()
+            || a.region[i] != b.region[i]
+        {
             return Err(err(
                 rs_path,
                 format!("particle {} of rs (pnum {}) does not match s.00 (pnum {}): they are not from the same run", i + 1, a.pnum[i], b.pnum[i]),
@@ -145,7 +173,10 @@ pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> 
     let pr = problem(&dir, inv.input.as_deref())?;
     let rs_path = dir.join("rs");
     let s00_path = dir.join("s.00");
-    for (p, what) in [(&rs_path, "the dump to restart from (copy s.NN to rs)"), (&s00_path, "the initial dump of the run")] {
+    for (p, what) in [
+        (&rs_path, "the dump to restart from (copy s.NN to rs)"),
+        (&s00_path, "the initial dump of the run"),
+    ] {
         if !p.is_file() {
             return Err(err(p, format!("missing: {what}")));
         }
@@ -154,13 +185,22 @@ pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> 
     let s00 = dump::read_dump(&s00_path).map_err(|e| err(&s00_path, e.to_string()))?;
     check_matches(&rs, &s00, &rs_path)?;
     if rs.dim != pr.params.dimension as usize {
-        return Err(err(&rs_path, format!("rs is {}D but rs.par says dimension = {}", rs.dim, pr.params.dimension)));
+        return Err(err(
+            &rs_path,
+            format!(
+                "rs is {}D but rs.par says dimension = {}",
+                rs.dim, pr.params.dimension
+            ),
+        ));
     }
     let mut st = run_state(&rs, &rs_path)?;
     let mut p = rs.particles;
     let spec = crate::driver::spec_from_problem(&pr, &s00.particles, &dir, screen)?;
     if spec.physics.continuity && p.s.rho.len() != p.len() {
-        return Err(err(&rs_path, "continuity = true in rs.par, but rs has no rho_evolved column"));
+        return Err(err(
+            &rs_path,
+            "continuity = true in rs.par, but rs has no rho_evolved column",
+        ));
     }
     if !spec.physics.continuity {
         p.s.rho.clear();
@@ -175,13 +215,25 @@ pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> 
         plot_extra: pr.plot_vars.clone(),
         continuity: spec.physics.continuity,
     };
-    let mut out = Output::new(dir.clone(), screen, dump_opts, q.dump_digits == 3, crate::par::write_par(&pr), p.len());
+    let mut out = Output::new(
+        dir.clone(),
+        screen,
+        dump_opts,
+        q.dump_digits == 3,
+        crate::par::write_par(&pr),
+        p.len(),
+    );
     if spec.hist_dumps > 0 {
         // the rows up to the dump: the initial entry and n_hist more
         out.resume_history((st.n_hist + 1) as usize)?;
     }
     if screen != ScreenMode::Quiet {
-        println!(">>>RESTART from {} at STEP {}, TIME={}", rs_path.display(), st.step, crate::fmt::fmt_e(st.time, 3));
+        println!(
+            ">>>RESTART from {} at STEP {}, TIME={}",
+            rs_path.display(),
+            st.step,
+            crate::fmt::fmt_e(st.time, 3)
+        );
     }
     timers.start(T::Io);
     out.restart_dump(&spec, &p, &st)?;

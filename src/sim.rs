@@ -38,6 +38,10 @@ pub struct RunSpec {
     pub screen: ScreenMode,
     /// Kernel-smoothing passes of the initial energy (§4.1 smooth_vars).
     pub smooth_vars: u32,
+    /// Debug traces (`debug = true` or `sphc d`): a line per phase of every
+    /// evaluation, and full details of particle `debug_part` (pnum; 0 = none).
+    pub debug: bool,
+    pub debug_part: u64,
 }
 
 /// The state of the run beyond the particles: all of it goes into restart dumps.
@@ -149,6 +153,8 @@ struct Rhs<'a> {
     cs: &'a [f64],
     scratch: &'a mut Scratch,
     timers: &'a mut Timers,
+    /// Debug traces: Some(index of the traced particle, if any).
+    debug: Option<Option<usize>>,
 }
 
 impl System for Rhs<'_> {
@@ -164,6 +170,9 @@ impl System for Rhs<'_> {
             hist: self.hist,
         };
         let r = evaluate(self.cfg, c, t, y, self.scratch, self.timers);
+        if let Some(part) = self.debug {
+            trace(t, y, self.pnum, part, &r);
+        }
         self.timers.start(T::Step);
         r
     }
@@ -230,6 +239,97 @@ impl System for Rhs<'_> {
 
     fn physics_dt(&self, r: &Evaluation) -> f64 {
         r.diag.dt_hy.min(r.diag.dt_fl)
+    }
+}
+
+/// The debug trace of one evaluation (§2.2: "full details ... for a single particle").
+fn trace(
+    t: f64,
+    y: &Evolved,
+    pnum: &[u64],
+    part: Option<usize>,
+    r: &Result<Evaluation, PhysicsError>,
+) {
+    use crate::fmt::fmt_e;
+    let ev = match r {
+        Ok(ev) => ev,
+        Err(e) => {
+            println!("  [debug t={}] evaluation failed: {e}", fmt_e(t, 6));
+            return;
+        }
+    };
+    let d = &ev.derived;
+    let range = |v: &[f64]| {
+        v.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            })
+    };
+    let (r0, r1) = range(&d.rho);
+    let (p0, p1) = range(&d.p);
+    let (c0, c1) = range(&d.cs);
+    let (h0, h1) = range(&y.h);
+    println!(
+        "  [debug t={}] tree: N={} h={}..{}",
+        fmt_e(t, 6),
+        y.len(),
+        fmt_e(h0, 3),
+        fmt_e(h1, 3)
+    );
+    println!(
+        "  [debug] density: {}..{}  eos: p={}..{} c={}..{}",
+        fmt_e(r0, 4),
+        fmt_e(r1, 4),
+        fmt_e(p0, 4),
+        fmt_e(p1, 4),
+        fmt_e(c0, 4),
+        fmt_e(c1, 4)
+    );
+    let g = &ev.diag;
+    println!(
+        "  [debug] hydro: visc max={} at {}/{}  dt_hy={} ({})  dt_fl={} ({})",
+        fmt_e(g.visc_max, 3),
+        pnum[g.visc_pair.0],
+        pnum[g.visc_pair.1],
+        fmt_e(g.dt_hy, 3),
+        pnum[g.i_hy],
+        fmt_e(g.dt_fl, 3),
+        pnum[g.i_fl]
+    );
+    if let Some(i) = part {
+        let k = &ev.rates;
+        println!(
+            "  [debug part {}] x=({}, {}, {}) v=({}, {}, {}) e={} h={}",
+            pnum[i],
+            fmt_e(y.x[i].x, 6),
+            fmt_e(y.x[i].y, 6),
+            fmt_e(y.x[i].z, 6),
+            fmt_e(y.v[i].x, 6),
+            fmt_e(y.v[i].y, 6),
+            fmt_e(y.v[i].z, 6),
+            fmt_e(y.e[i], 6),
+            fmt_e(y.h[i], 6)
+        );
+        println!(
+            "  [debug part {}] rho={} p={} T={} c={} phase={} visc={}",
+            pnum[i],
+            fmt_e(d.rho[i], 6),
+            fmt_e(d.p[i], 6),
+            fmt_e(d.t[i], 6),
+            fmt_e(d.cs[i], 6),
+            d.phase[i],
+            fmt_e(d.visc[i], 3)
+        );
+        println!(
+            "  [debug part {}] a=({}, {}, {}) de/dt={} dh/dt={} rho*div(v)={}",
+            pnum[i],
+            fmt_e(k.dv[i].x, 6),
+            fmt_e(k.dv[i].y, 6),
+            fmt_e(k.dv[i].z, 6),
+            fmt_e(k.de[i], 6),
+            fmt_e(k.dh[i], 6),
+            fmt_e(d.rhodelv[i], 6)
+        );
     }
 }
 
@@ -359,6 +459,9 @@ pub fn run(
     let mut hist = p.eos_hist.clone();
     let mut cs = p.cs.clone();
     let mut scratch = Scratch::default();
+    let debug = spec
+        .debug
+        .then(|| pnum.iter().position(|&q| q == spec.debug_part));
     let mut k1 = {
         let mut rhs = Rhs {
             cfg,
@@ -369,9 +472,15 @@ pub fn run(
             cs: &cs,
             scratch: &mut scratch,
             timers,
+            debug,
         };
         rhs.rates(st.time, &y)?
     };
+    // The derived fields of the starting state, exactly as the last step of
+    // an uninterrupted run left them (a restart reads only the evolved state).
+    commit(p, &k1);
+    cs.clone_from(&p.cs);
+    let history_eos = cfg.region_eos.iter().any(|e| e.has_history());
     while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
         let t_next_dump = next_time(spec.max_time, spec.restart_dumps, st.n_restart)
             .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
@@ -386,6 +495,7 @@ pub fn run(
                 cs: &cs,
                 scratch: &mut scratch,
                 timers,
+                debug,
             };
             rhs.timers.start(T::Step);
             stepper::step(
@@ -415,6 +525,23 @@ pub fn run(
         commit(p, &k1);
         hist.clone_from(&p.eos_hist);
         cs.clone_from(&p.cs);
+        if history_eos {
+            // The first-same-as-last rates were evaluated with the history
+            // committed before this step; re-evaluate with the new one, so
+            // the next step depends only on the committed state (as after a restart).
+            let mut rhs = Rhs {
+                cfg,
+                m: &m,
+                region: &region,
+                pnum: &pnum,
+                hist: &hist,
+                cs: &cs,
+                scratch: &mut scratch,
+                timers,
+                debug,
+            };
+            k1 = rhs.rates(st.time, &y)?;
+        }
 
         timers.start(T::Io);
         let totals = Totals::of(p, n_regions);

@@ -363,15 +363,12 @@ fn unknown_module_is_a_clear_error() {
 }
 
 #[test]
-fn restart_is_not_in_this_version() {
+fn restart_without_rs_par_names_the_missing_file() {
     let d = TempDir::new("restart");
     let o = sphc(d.path(), &["r"]);
     let err = text(&o.stderr);
     assert!(!o.status.success());
     assert!(!err.contains("panicked"), "{err}");
-    assert!(
-        err.contains("restarts") && err.contains("not in this version"),
-        "{err}"
-    );
+    assert!(err.contains("rs.par") && err.contains("missing"), "{err}");
     assert!(files(d.path()).is_empty());
 }

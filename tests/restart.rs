@@ -1,0 +1,90 @@
+//! Restarts continue bit for bit (issue 4, manual §2.5): run a deck to the
+//! end; separately copy dump k to rs / rs.par and restart; every later dump,
+//! history row and the final status must equal the uninterrupted run's.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn inputs() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("inputs")
+}
+
+struct TempDir(PathBuf);
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let d = std::env::temp_dir().join(format!("sphc-restart-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        TempDir(d)
+    }
+}
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn sphc(dir: &Path, args: &[&str], threads: &str) -> std::process::Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_sphc"))
+        .args(args)
+        .arg(dir)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "sphc {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// Run `deck` uninterrupted, then restart from each dump in `ks` and compare.
+fn check_restarts(deck: &Path, n_dumps: usize, ks: &[usize], threads: &str) {
+    let full = TempDir::new(&format!("full-{threads}"));
+    sphc(&full.0, &["-q", "i", deck.to_str().unwrap()], threads);
+    for &k in ks {
+        let d = TempDir::new(&format!("k{k}-{threads}"));
+        // what a user has after a run killed just after dump k
+        for j in 0..=k {
+            for ext in ["", ".par"] {
+                let name = format!("s.{j:02}{ext}");
+                std::fs::copy(full.0.join(&name), d.0.join(&name)).unwrap();
+            }
+        }
+        let hist = String::from_utf8(read(&full.0.join("history"))).unwrap();
+        std::fs::write(d.0.join("history"), hist).unwrap();
+        std::fs::copy(full.0.join(format!("s.{k:02}")), d.0.join("rs")).unwrap();
+        std::fs::copy(full.0.join(format!("s.{k:02}.par")), d.0.join("rs.par")).unwrap();
+        sphc(&d.0, &["-q", "r", "i", deck.to_str().unwrap()], threads);
+        for j in k..=n_dumps {
+            for ext in ["", ".par"] {
+                let name = format!("s.{j:02}{ext}");
+                assert!(
+                    read(&full.0.join(&name)) == read(&d.0.join(&name)),
+                    "restart from s.{k:02}: {name} differs"
+                );
+            }
+        }
+        for name in ["history", "history_final", "status_final.txt"] {
+            assert!(
+                read(&full.0.join(name)) == read(&d.0.join(name)),
+                "restart from s.{k:02}: {name} differs"
+            );
+        }
+    }
+}
+
+#[test]
+fn shock_tube_restarts_bit_for_bit() {
+    check_restarts(&inputs().join("shock.inp"), 15, &[0, 7, 14], "1");
+}
+
+#[test]
+fn shock_tube_restarts_bit_for_bit_on_two_threads() {
+    check_restarts(&inputs().join("shock.inp"), 15, &[3, 11], "2");
+}
