@@ -1,1 +1,120 @@
-fn main() {}
+//! Grind time (seconds per particle per step) of the gas engine on uniform
+//! 1D, 2D and 3D perfect-gas boxes with reflecting walls, the lattice
+//! perturbed by 0.1 spacing so the gas moves, at 1 and 2 threads, with the time per phase.
+//!
+//! `cargo bench --bench grind` (add `-- --big` for larger boxes).
+//! Results and the machine they were measured on: docs/performance.md.
+
+use std::time::Instant;
+
+use sphc::output::ScreenMode;
+
+fn deck(dim: usize, n: usize, steps: usize) -> String {
+    let (block, walls) = match dim {
+        1 => ("do_block 1", "boundary xmin reflect\nboundary xmax reflect\n"),
+        2 => ("do_block 1 1", "boundary xmin reflect\nboundary xmax reflect\nboundary ymin reflect\nboundary ymax reflect\n"),
+        _ => (
+            "do_block 1 1 1",
+            "boundary xmin reflect\nboundary xmax reflect\nboundary ymin reflect\nboundary ymax reflect\nboundary zmin reflect\nboundary zmax reflect\n",
+        ),
+    };
+    format!(
+        "problem_title \"grind {dim}D\"
+dimension = {dim}
+nparticles = {n}
+max_time = 1
+max_steps = {steps}
+restart_dumps = -1
+hist_dumps = 0
+perturb = 0.1
+{walls}
+set_region gas
+  material pg
+  eos pg
+  gamma = 5/3
+  mu = 1
+  density = 1
+  temp = 300
+end_region
+begin_region gas
+  {block}
+"
+    )
+}
+
+struct Row {
+    dim: usize,
+    n: usize,
+    threads: usize,
+    steps: u64,
+    secs: f64,
+    phases: Vec<(&'static str, f64)>,
+}
+
+fn run(dim: usize, n: usize, steps: usize, threads: usize) -> Row {
+    let text = deck(dim, n, steps);
+    let pr = sphc::problem::load_str(&text, "grind.inp", None).expect("bench deck");
+    let dir = std::env::temp_dir().join(format!("sphc-grind-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let (secs, steps, phases, n) = pool.install(|| {
+        use sphc::timers::Timers;
+        let (mut p, _) = sphc::setup::make_particles(&pr).unwrap();
+        let spec = sphc::driver::spec_from_problem(&pr, &p, &dir, ScreenMode::Quiet).unwrap();
+        let mut timers = Timers::new();
+        sphc::sim::initialise(&spec, &mut p, &mut timers).unwrap();
+        let totals = sphc::sim::Totals::of(&p, spec.region_names.len());
+        let mut st = sphc::sim::RunState {
+            time: 0.0,
+            step: 0,
+            stepper: Default::default(),
+            n_restart: 0,
+            n_plot: 0,
+            n_hist: 0,
+            e0: totals.total(),
+            last_error: 0.0,
+            last_cou_mult: 0.0,
+        };
+        let opts = sphc::dump::DumpOptions { dim, ..Default::default() };
+        let mut out = sphc::output::Output::new(dir.clone(), ScreenMode::Quiet, opts, false, String::new(), p.len());
+        let mut timers = Timers::new();
+        let t0 = Instant::now();
+        sphc::sim::run(&spec, &mut p, &mut st, &mut out, &mut timers).unwrap();
+        let secs = t0.elapsed().as_secs_f64();
+        let phases = timers.summary().into_iter().map(|(ph, s)| (ph.label(), s)).collect();
+        (secs, st.step, phases, p.len())
+    });
+    std::fs::remove_dir_all(&dir).ok();
+    Row { dim, n, threads, steps, secs, phases }
+}
+
+fn main() {
+    let big = std::env::args().any(|a| a == "--big") || std::env::var_os("SPHC_BENCH_BIG").is_some();
+    let cases: &[(usize, usize, usize)] = if big {
+        &[(1, 100_000, 20), (2, 100_000, 10), (3, 100_000, 5)]
+    } else {
+        &[(1, 20_000, 20), (2, 20_000, 10), (3, 20_000, 5)]
+    };
+    println!("| dim | N | threads | steps | wall s | grind s/particle/step | neighbours+tree | density | eos | hydro | step |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for &(dim, n, steps) in cases {
+        for threads in [1, 2] {
+            let r = run(dim, n, steps, threads);
+            let ph = |name: &str| r.phases.iter().find(|(l, _)| *l == name).map(|p| p.1).unwrap_or(0.0) / r.secs * 100.0;
+            println!(
+                "| {} | {} | {} | {} | {:.3} | {:.3e} | {:.0}% | {:.0}% | {:.0}% | {:.0}% | {:.0}% |",
+                r.dim,
+                r.n,
+                r.threads,
+                r.steps,
+                r.secs,
+                r.secs / (r.steps as f64 * r.n as f64),
+                ph("build tree"),
+                ph("density"),
+                ph("eos"),
+                ph("hydro"),
+                ph("step")
+            );
+        }
+    }
+}
