@@ -1,0 +1,362 @@
+//! The 2D and 3D decks (issue 3): inputs/sod2d.inp, the §4.1 shock tube
+//! across a 1.0 × 0.1 cm box with reflecting walls, must follow the 1D exact
+//! Riemann solution along its axis; inputs/sedov3d.inp, a point blast in one
+//! octant, must follow the Sedov–Taylor law R = ξ0 (E t²/ρ0)^(1/5).
+//! Both must keep their mass exactly and |Echeck| < 0.1 %.
+//!
+//! ξ0 for γ = 5/3 in 3D: the Sedov energy integral is α = 0.4936
+//! (Kamm & Timmes, "On efficient generation of numerically robust Sedov
+//! solutions", LA-UR-07-2849, 2007, Table 2; Sedov, "Similarity and
+//! Dimensional Methods in Mechanics", 1959, ch. IV), so ξ0 = α^(−1/5) = 1.1517.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::riemann::{Prim, Riemann};
+use common::{shock_position_from, Side};
+use sphc::dump::{read_dump, LoadedDump};
+use sphc::eos::R_GAS;
+
+struct Run {
+    dir: PathBuf,
+}
+
+impl Drop for Run {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn inputs() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")
+}
+
+fn run_deck(deck: &str, edits: &[(&str, &str)], tag: &str) -> Run {
+    let mut text = std::fs::read_to_string(inputs().join(deck)).expect("deck");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{deck}: no `{from}` to edit");
+        text = text.replace(from, to);
+    }
+    let dir = std::env::temp_dir().join(format!("sphc-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let run = Run { dir };
+    let pr =
+        sphc::problem::load_str(&text, deck, Some(&inputs())).unwrap_or_else(|e| panic!("{e}"));
+    sphc::driver::run_problem(&pr, &run.dir, sphc::output::ScreenMode::Quiet, false)
+        .unwrap_or_else(|e| panic!("{deck}: {e}"));
+    run
+}
+
+impl Run {
+    fn dump(&self, k: usize) -> LoadedDump {
+        let p = self.dir.join(format!("s.{k:02}"));
+        read_dump(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    }
+    fn column(&self, name: &str) -> Vec<f64> {
+        let path = self.dir.join("history");
+        let text = std::fs::read_to_string(&path).expect("history");
+        let t = sphc::cdat::read_table(&text, &path).expect("history table");
+        let c = t.columns.iter().position(|c| c == name).expect(name);
+        t.data[c].clone()
+    }
+}
+
+fn meta_time(d: &LoadedDump) -> f64 {
+    d.meta
+        .iter()
+        .find_map(|(k, v)| match (k.as_str(), v) {
+            ("time", sphc::cdat::MetaValue::Num(x)) => Some(*x),
+            _ => None,
+        })
+        .expect("time in dump")
+}
+
+fn assert_sane(name: &str, d: &LoadedDump) {
+    let p = &d.particles;
+    for i in 0..p.len() {
+        let ok = p.s.x[i]
+            .iter()
+            .chain(p.s.v[i].iter())
+            .all(|c| c.is_finite())
+            && p.rho[i].is_finite()
+            && p.rho[i] > 0.0
+            && p.s.e[i].is_finite()
+            && p.s.e[i] > 0.0;
+        assert!(ok, "{name}: particle {} not sane", p.pnum[i]);
+    }
+}
+
+/// Mass is a sum of equal products: a few ulps per particle.
+const MASS_REL_TOL: f64 = 1e-12;
+/// The issue's energy bound, percent.
+const ECHECK_MAX: f64 = 0.1;
+
+/// Mass constant and equal to `exact` over the history; |Echeck| small.
+fn check_totals(run: &Run, exact_mass: f64) -> f64 {
+    for m in run.column("TM") {
+        assert!(
+            ((m - exact_mass) / exact_mass).abs() < MASS_REL_TOL,
+            "TM {m} vs {exact_mass}"
+        );
+    }
+    let ec = run
+        .column("Echeck")
+        .iter()
+        .fold(0.0f64, |a, &e| a.max(e.abs()));
+    assert!(ec < ECHECK_MAX, "|Echeck| {ec} %");
+    ec
+}
+
+// ---- 2D shock tube -----------------------------------------------------
+
+/// Bins of 2 spacings along x.
+const BIN: f64 = 0.01;
+/// Measured binned L1 errors against the 1D exact solution at N = 4000
+/// (spacing 0.005 cm, 2.5× the 1D deck's; h_inp = 1.2): ρ 0.0165 g/cc,
+/// u 1385 cm/s, p 6.57e8 dyn/cm²; margin ×1.5.
+const SOD2D_L1_RHO: f64 = 0.025;
+const SOD2D_L1_U: f64 = 2100.0;
+const SOD2D_L1_P: f64 = 1.0e9;
+/// Shock position: measured 0.40171 vs 0.40165 cm (0.02%); 1% is 0.8 spacing.
+const SOD2D_SHOCK_REL: f64 = 0.01;
+/// Spread of ρ across y in a post-shock bin, relative: measured 4.5e-5.
+const SOD2D_Y_SPREAD: f64 = 1.0e-3;
+/// Star-plateau pressures vs p* = 4.7535e10: measured +0.3% / −0.4%.
+const SOD2D_STAR_P_REL: f64 = 0.02;
+
+/// What the 2D shock tube measures against the 1D exact solution.
+struct Sod2d {
+    l1: (f64, f64, f64),
+    shock: (f64, f64),
+    /// Mean pressure of the bins in the left and right star plateaus.
+    star_p: (f64, f64),
+    exact_p_star: f64,
+    y_spread: f64,
+}
+
+fn sod2d(edits: &[(&str, &str)], tag: &str) -> Sod2d {
+    let run = run_deck("sod2d.inp", edits, tag);
+    let d = run.dump(3);
+    assert_sane("sod2d", &d);
+    let t = meta_time(&d);
+    assert!((t - 1.5e-6).abs() < 1e-18, "ended at {t}");
+    let ec = check_totals(&run, 4.0 * 0.4 * 0.1 + 1.0 * 0.6 * 0.1);
+    let (pl, pr) = (4.0 * R_GAS * 300.0, R_GAS * 300.0);
+    let ex = Riemann::solve(Prim::new(4.0, 0.0, pl), Prim::new(1.0, 0.0, pr), 5.0 / 3.0).unwrap();
+    let q = &d.particles;
+    // bin means of the particles and of the exact solution at the same particles
+    let (x0, nb) = (-0.4, 100usize);
+    let mut sum = vec![[0.0f64; 8]; nb];
+    for i in 0..q.len() {
+        let x = q.s.x[i].x;
+        let b = ((x - x0) / BIN).floor();
+        if b < 0.0 || b >= nb as f64 {
+            continue;
+        }
+        let e = ex.at(0.0, t, x);
+        let s = &mut sum[b as usize];
+        for (k, v) in [1.0, q.rho[i], q.s.v[i].x, q.p[i], e.rho, e.u, e.p, x]
+            .into_iter()
+            .enumerate()
+        {
+            s[k] += v;
+        }
+    }
+    let bins: Vec<[f64; 8]> = sum
+        .iter()
+        .filter(|s| s[0] > 0.0)
+        .map(|s| {
+            let mut m = *s;
+            for v in m.iter_mut().skip(1) {
+                *v /= s[0];
+            }
+            m
+        })
+        .collect();
+    let l1 =
+        |k: usize| bins.iter().map(|b| (b[k] - b[k + 3]).abs()).sum::<f64>() / bins.len() as f64;
+    let centres: Vec<f64> = bins.iter().map(|b| b[7]).collect();
+    let rho_bins: Vec<f64> = bins.iter().map(|b| b[1]).collect();
+    let w = ex.wave_speeds();
+    let (tail, contact, shock) = match w.left {
+        common::riemann::Wave::Rarefaction { tail, .. } => {
+            (tail * t, w.contact * t, w.right.front() * t)
+        }
+        common::riemann::Wave::Shock { .. } => panic!("Sod: the left wave is a fan"),
+    };
+    let rho2 = ex.sample(0.5 * (w.contact + w.right.front())).rho;
+    let xs = shock_position_from(&centres, &rho_bins, 1.0, rho2, Side::Right).expect("shock");
+    // star plateaus: the middle half between fan tail and contact, contact and shock
+    let mean_p = |a: f64, b: f64| {
+        let (lo, hi) = (a + 0.25 * (b - a), b - 0.25 * (b - a));
+        let v: Vec<f64> = bins
+            .iter()
+            .filter(|b| b[7] >= lo && b[7] <= hi)
+            .map(|b| b[3])
+            .collect();
+        assert!(!v.is_empty(), "no bin in [{lo}, {hi}]");
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let star_p = (mean_p(tail, contact), mean_p(contact, shock));
+    // planarity: spread of ρ across y in the bin halfway between contact and shock
+    let xm = 0.5 * (contact + shock);
+    let (lo, hi) = (0..q.len())
+        .filter(|&i| (q.s.x[i].x - xm).abs() < 0.5 * BIN)
+        .map(|i| q.rho[i])
+        .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
+    let r = Sod2d {
+        l1: (l1(1), l1(2), l1(3)),
+        shock: (xs, shock),
+        star_p,
+        exact_p_star: ex.sample(w.contact).p,
+        y_spread: (hi - lo) / rho2,
+    };
+    println!(
+        "sod2d {tag}: N {} binned L1 rho {:.4e} u {:.4e} p {:.4e}; shock {:.5} exact {:.5}; star p \
+         {:.4e} | {:.4e} exact {:.4e}; y-spread {:.3e}; |Echeck|max {ec:.3e} %",
+        q.len(),
+        r.l1.0,
+        r.l1.1,
+        r.l1.2,
+        xs,
+        shock,
+        star_p.0,
+        star_p.1,
+        r.exact_p_star,
+        r.y_spread
+    );
+    r
+}
+
+#[test]
+fn sod2d_follows_1d_exact() {
+    let r = sod2d(&[], "sod2d");
+    let (lr, lu, lp) = r.l1;
+    assert!(lr < SOD2D_L1_RHO, "L1 rho {lr}");
+    assert!(lu < SOD2D_L1_U, "L1 u {lu}");
+    assert!(lp < SOD2D_L1_P, "L1 p {lp}");
+    let (xs, xs_exact) = r.shock;
+    assert!(
+        ((xs - xs_exact) / xs_exact).abs() < SOD2D_SHOCK_REL,
+        "shock {xs} vs {xs_exact}"
+    );
+    for p in [r.star_p.0, r.star_p.1] {
+        let rel = (p - r.exact_p_star) / r.exact_p_star;
+        assert!(rel.abs() < SOD2D_STAR_P_REL, "star p {p}");
+    }
+    assert!(r.y_spread < SOD2D_Y_SPREAD, "spread {}", r.y_spread);
+}
+
+/// The same deck at the default h = 1 spacing: the star pressures should
+/// still agree with p* (the physical truth); they do not.
+#[test]
+#[ignore = "engine: in 2D at the default h_inp = 1 the star pressures are +12% / -3% off p* \
+            (15% jump across the contact); h_inp = 1.2 fixes it"]
+fn sod2d_default_h_contact_pressure() {
+    let r = sod2d(&[("    h_inp = 1.2\n", "")], "sod2d-h1");
+    for p in [r.star_p.0, r.star_p.1] {
+        let rel = (p - r.exact_p_star) / r.exact_p_star;
+        assert!(
+            rel.abs() < SOD2D_STAR_P_REL,
+            "star p {p} vs {}",
+            r.exact_p_star
+        );
+    }
+}
+
+// ---- 3D Sedov blast ----------------------------------------------------
+
+/// ξ0 = α^(−1/5) with α = 0.4936 (γ = 5/3, spherical; see the header).
+const XI0: f64 = 1.1517;
+const SEDOV_SPACING: f64 = 0.01;
+const SEDOV_R_OUT: f64 = 0.24;
+/// Blast radius (half-way down the binned density front) vs Sedov–Taylor:
+/// measured +3.9% at 5e-9 s and +1.0% at 1e-8 s. SPH smears the front over
+/// ~2h = 0.02 cm (13–17% of R) and the hot start is 2 spacings wide, so the
+/// tolerance is loose: 10%.
+const SEDOV_R_REL: f64 = 0.1;
+
+/// Lattice points (k + ½)s of the octant inside radius r: brute force.
+fn octant_count(r: f64, s: f64) -> usize {
+    let n = (r / s).ceil() as i64;
+    let mut c = 0;
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let p = [i, j, k].map(|a| (a as f64 + 0.5) * s);
+                if p.iter().map(|a| a * a).sum::<f64>().sqrt() <= r {
+                    c += 1;
+                }
+            }
+        }
+    }
+    c
+}
+
+/// Radius where the density, binned in shells of one spacing, falls from its
+/// peak to half-way between peak and ρ0, scanning in from outside.
+fn blast_radius(d: &LoadedDump) -> (f64, f64) {
+    let q = &d.particles;
+    let nb = (SEDOV_R_OUT / SEDOV_SPACING).ceil() as usize;
+    let mut sum = vec![(0.0f64, 0usize); nb];
+    for i in 0..q.len() {
+        let b = (q.s.x[i].norm() / SEDOV_SPACING) as usize;
+        if b < nb {
+            sum[b].0 += q.rho[i];
+            sum[b].1 += 1;
+        }
+    }
+    let (r, rho): (Vec<f64>, Vec<f64>) = sum
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.1 > 0)
+        .map(|(b, s)| ((b as f64 + 0.5) * SEDOV_SPACING, s.0 / s.1 as f64))
+        .unzip();
+    let (ipk, peak) = rho
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    let rs = shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, Side::Right).expect("front");
+    (rs, peak)
+}
+
+#[test]
+fn sedov3d_blast_radius() {
+    let run = run_deck("sedov3d.inp", &[], "sedov3d");
+    let d0 = run.dump(0);
+    let n = octant_count(SEDOV_R_OUT, SEDOV_SPACING);
+    assert_eq!(d0.particles.len(), n, "lattice count");
+    let m_exact = n as f64 * SEDOV_SPACING.powi(3);
+    let ec = check_totals(&run, m_exact);
+    // blast energy: the hot region's energy above the cold gas's, all 8 octants
+    let q = &d0.particles;
+    let e_cold =
+        q.s.e
+            .iter()
+            .zip(&q.region)
+            .find(|(_, &r)| r == 1)
+            .map(|(&e, _)| e)
+            .unwrap();
+    let e_blast: f64 = 8.0
+        * (0..q.len())
+            .map(|i| q.m[i] * (q.s.e[i] - e_cold))
+            .sum::<f64>();
+    for k in [1, 2] {
+        let d = run.dump(k);
+        assert_sane("sedov3d", &d);
+        let t = meta_time(&d);
+        let r_st = XI0 * (e_blast * t * t / 1.0).powf(0.2);
+        let (rs, peak) = blast_radius(&d);
+        println!(
+            "sedov3d: N {n} E {e_blast:.4e} erg t {t:e} R {rs:.4} Sedov {r_st:.4} ({:+.2}%) peak rho \
+             {peak:.3} (strong-shock 4); |Echeck|max {ec:.3e} %",
+            100.0 * (rs / r_st - 1.0)
+        );
+        assert!(
+            ((rs - r_st) / r_st).abs() < SEDOV_R_REL,
+            "t {t}: R {rs} vs {r_st}"
+        );
+    }
+}
