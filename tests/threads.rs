@@ -1,0 +1,91 @@
+//! Results do not depend on the thread count (project standard): the 1D
+//! shock deck and the 2D shock deck, each run in a rayon pool of 1 and of 2
+//! threads, must write byte-identical files — every restart dump and its
+//! .par, the history and the status files (none carries a wall-clock field).
+
+use std::path::{Path, PathBuf};
+
+fn inputs() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")
+}
+
+/// Run `deck` (with textual edits) in a pool of `threads` threads; returns
+/// the run folder.
+fn run_in_pool(deck: &str, edits: &[(&str, &str)], threads: usize, tag: &str) -> PathBuf {
+    let mut text = std::fs::read_to_string(inputs().join(deck)).expect("deck");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{deck}: no `{from}` to edit");
+        text = text.replace(from, to);
+    }
+    let dir = std::env::temp_dir().join(format!(
+        "sphc-threads-{tag}-{threads}-{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let pr =
+        sphc::problem::load_str(&text, deck, Some(&inputs())).unwrap_or_else(|e| panic!("{e}"));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    pool.install(|| {
+        sphc::driver::run_problem(&pr, &dir, sphc::output::ScreenMode::Quiet, false)
+            .unwrap_or_else(|e| panic!("{deck} with {threads} threads: {e}"))
+    });
+    dir
+}
+
+/// Names of the files of a run folder, sorted.
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("run folder")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn assert_identical_runs(deck: &str, edits: &[(&str, &str)], tag: &str, min_dumps: usize) {
+    let one = run_in_pool(deck, edits, 1, tag);
+    let two = run_in_pool(deck, edits, 2, tag);
+    let names = files(&one);
+    assert_eq!(names, files(&two), "{deck}: different file sets");
+    let dumps = names
+        .iter()
+        .filter(|n| n.starts_with("s.") && !n.ends_with(".par"))
+        .count();
+    assert!(dumps >= min_dumps, "{deck}: only {dumps} dumps: {names:?}");
+    for want in ["history", "history_final", "status_final.txt"] {
+        assert!(names.iter().any(|n| n == want), "{deck}: no {want}");
+    }
+    for n in &names {
+        let a = std::fs::read(one.join(n)).expect("file");
+        let b = std::fs::read(two.join(n)).expect("file");
+        let first = a.iter().zip(&b).position(|(x, y)| x != y);
+        assert!(
+            a == b,
+            "{deck}: {n} differs between 1 and 2 threads (lengths {} / {}, first differing byte {first:?})",
+            a.len(),
+            b.len()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&one);
+    let _ = std::fs::remove_dir_all(&two);
+}
+
+#[test]
+fn shock_1d_same_bytes_with_1_and_2_threads() {
+    assert_identical_runs("shock.inp", &[], "shock", 16);
+}
+
+#[test]
+fn sod_2d_same_bytes_with_1_and_2_threads() {
+    // half the end time keeps the test short; walls and corners are all exercised
+    assert_identical_runs(
+        "sod2d.inp",
+        &[("max_time = 1.5e-6", "max_time = 0.75e-6")],
+        "sod2d",
+        4,
+    );
+}
