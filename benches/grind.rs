@@ -56,7 +56,10 @@ fn run(dim: usize, n: usize, steps: usize, threads: usize) -> Row {
     let pr = sphc::problem::load_str(&text, "grind.inp", None).expect("bench deck");
     let dir = std::env::temp_dir().join(format!("sphc-grind-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     let (secs, steps, phases, n) = pool.install(|| {
         use sphc::timers::Timers;
         let (mut p, _) = sphc::setup::make_particles(&pr).unwrap();
@@ -75,21 +78,43 @@ fn run(dim: usize, n: usize, steps: usize, threads: usize) -> Row {
             last_error: 0.0,
             last_cou_mult: 0.0,
         };
-        let opts = sphc::dump::DumpOptions { dim, ..Default::default() };
-        let mut out = sphc::output::Output::new(dir.clone(), ScreenMode::Quiet, opts, false, String::new(), p.len());
+        let opts = sphc::dump::DumpOptions {
+            dim,
+            ..Default::default()
+        };
+        let mut out = sphc::output::Output::new(
+            dir.clone(),
+            ScreenMode::Quiet,
+            opts,
+            false,
+            String::new(),
+            p.len(),
+        );
         let mut timers = Timers::new();
         let t0 = Instant::now();
         sphc::sim::run(&spec, &mut p, &mut st, &mut out, &mut timers).unwrap();
         let secs = t0.elapsed().as_secs_f64();
-        let phases = timers.summary().into_iter().map(|(ph, s)| (ph.label(), s)).collect();
+        let phases = timers
+            .summary()
+            .into_iter()
+            .map(|(ph, s)| (ph.label(), s))
+            .collect();
         (secs, st.step, phases, p.len())
     });
     std::fs::remove_dir_all(&dir).ok();
-    Row { dim, n, threads, steps, secs, phases }
+    Row {
+        dim,
+        n,
+        threads,
+        steps,
+        secs,
+        phases,
+    }
 }
 
 fn main() {
-    let big = std::env::args().any(|a| a == "--big") || std::env::var_os("SPHC_BENCH_BIG").is_some();
+    let big =
+        std::env::args().any(|a| a == "--big") || std::env::var_os("SPHC_BENCH_BIG").is_some();
     let cases: &[(usize, usize, usize)] = if big {
         &[(1, 100_000, 20), (2, 100_000, 10), (3, 100_000, 5)]
     } else {
@@ -100,7 +125,15 @@ fn main() {
     for &(dim, n, steps) in cases {
         for threads in [1, 2] {
             let r = run(dim, n, steps, threads);
-            let ph = |name: &str| r.phases.iter().find(|(l, _)| *l == name).map(|p| p.1).unwrap_or(0.0) / r.secs * 100.0;
+            let ph = |name: &str| {
+                r.phases
+                    .iter()
+                    .find(|(l, _)| *l == name)
+                    .map(|p| p.1)
+                    .unwrap_or(0.0)
+                    / r.secs
+                    * 100.0
+            };
             println!(
                 "| {} | {} | {} | {} | {:.3} | {:.3e} | {:.0}% | {:.0}% | {:.0}% | {:.0}% | {:.0}% |",
                 r.dim,

@@ -87,11 +87,35 @@ pub fn make_ghosts(walls: &[Wall], x: &[Vec3], v: &[Vec3], h: &[f64], out: &mut 
                 Side::Lo => gx[a] - wall.pos,
                 Side::Hi => wall.pos - gx[a],
             };
-            if d >= 0.0 && d < gh + hmax {
+            // the same test as for real particles, so that every pair with a
+            // ghost has its mirror pair and the walls do no work
+            if d < gh + hmax {
                 push_mirror(out, wall, gx, gv, gh, gs);
             }
         }
     }
+}
+
+/// Bounce particles that have crossed a wall back into the domain: position
+/// mirrored, normal velocity reversed (a specular reflection, which keeps
+/// the kinetic energy). Returns the number of particles bounced.
+pub fn bounce(walls: &[Wall], x: &mut [Vec3], v: &mut [Vec3]) -> usize {
+    let mut n = 0;
+    for wall in walls {
+        let a = wall.axis;
+        for i in 0..x.len() {
+            let beyond = match wall.side {
+                Side::Lo => x[i][a] < wall.pos,
+                Side::Hi => x[i][a] > wall.pos,
+            };
+            if beyond {
+                x[i][a] = 2.0 * wall.pos - x[i][a];
+                v[i][a] = -v[i][a];
+                n += 1;
+            }
+        }
+    }
+    n
 }
 
 fn push_mirror(out: &mut Ghosts, wall: &Wall, x: Vec3, v: Vec3, h: f64, src: u32) {
@@ -109,6 +133,97 @@ fn push_mirror(out: &mut Ghosts, wall: &Wall, x: Vec3, v: Vec3, h: f64, src: u32
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bounce_mirrors_crossed_particles_only() {
+        let walls = [
+            Wall {
+                axis: 0,
+                side: Side::Lo,
+                pos: 0.0,
+            },
+            Wall {
+                axis: 0,
+                side: Side::Hi,
+                pos: 1.0,
+            },
+        ];
+        let mut x = vec![
+            Vec3::new(-0.1, 0.3, 0.0),
+            Vec3::new(0.5, 0.0, 0.0),
+            Vec3::new(1.2, 0.0, 0.0),
+        ];
+        let mut v = vec![
+            Vec3::new(-2.0, 1.0, 0.0),
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(3.0, 0.0, 0.0),
+        ];
+        assert_eq!(bounce(&walls, &mut x, &mut v), 2);
+        assert!(
+            (x[0] - Vec3::new(0.1, 0.3, 0.0)).norm() < 1e-15 && v[0] == Vec3::new(2.0, 1.0, 0.0)
+        );
+        assert_eq!(
+            (x[1], v[1]),
+            (Vec3::new(0.5, 0.0, 0.0), Vec3::new(-1.0, 0.0, 0.0))
+        );
+        assert!((x[2].x - 0.8).abs() < 1e-15 && v[2].x == -3.0);
+    }
+
+    /// Every (real, ghost) pair within reach has its mirror pair, also for
+    /// particles that have crossed a wall, and corner images are made
+    /// whether or not the source lies inside: the walls then do no work.
+    #[test]
+    fn ghost_pairs_come_in_mirror_pairs() {
+        let walls = [
+            Wall {
+                axis: 0,
+                side: Side::Lo,
+                pos: 0.0,
+            },
+            Wall {
+                axis: 1,
+                side: Side::Lo,
+                pos: 0.0,
+            },
+        ];
+        let x = vec![
+            Vec3::new(0.05, -0.02, 0.0),
+            Vec3::new(0.1, 0.15, 0.0),
+            Vec3::new(-0.01, 0.05, 0.0),
+        ];
+        let v = vec![Vec3::zeros(); 3];
+        let h = vec![0.1, 0.12, 0.08];
+        let mut g = Ghosts::default();
+        make_ghosts(&walls, &x, &v, &h, &mut g);
+        for i in 0..3 {
+            for k in 0..g.len() {
+                let j = g.src[k] as usize;
+                let r = (x[i] - g.x[k]).norm();
+                if r < h[i] + h[j] {
+                    // the mirror pair: j with the image of i under the same reflections
+                    let flip = |p: Vec3| {
+                        Vec3::new(
+                            if (g.x[k].x - x[j].x).abs() > 1e-12 {
+                                -p.x
+                            } else {
+                                p.x
+                            },
+                            if (g.x[k].y - x[j].y).abs() > 1e-12 {
+                                -p.y
+                            } else {
+                                p.y
+                            },
+                            0.0,
+                        )
+                    };
+                    let image = flip(x[i]);
+                    let found = (0..g.len())
+                        .any(|m| g.src[m] as usize == i && (g.x[m] - image).norm() < 1e-12);
+                    assert!(found, "pair ({i}, ghost {k} of {j}) has no mirror pair");
+                }
+            }
+        }
+    }
 
     #[test]
     fn mirror_images_and_corners() {

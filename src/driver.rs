@@ -204,7 +204,7 @@ fn check_supported(pr: &Problem) -> Result<(), DriverError> {
 /// symmetry planes at 0.
 pub fn walls(pr: &Problem, p: &Particles) -> Vec<Wall> {
     let dim = pr.params.dimension as usize;
-    let h_inp = pr.params.h_inp;
+    let h_inp = pr.params.h_factor();
     let mut out = Vec::new();
     for b in &pr.boundaries {
         let a = b.face.axis();

@@ -473,7 +473,7 @@ param_table! {
     av_beta: f64 = 1.0, Kind::Real, "", [NONNEG, None], "§1.3", "Quadratic artificial-viscosity coefficient (sphc default).";
     balsara: bool = false, Kind::Bool, "", [None, None], "§1.3", "Balsara shear switch on the artificial viscosity.";
     h_vary: bool = true, Kind::Bool, "", [None, None], "§1.3", "Let the smoothing length vary (used for vapour-state regions).";
-    h_inp: f64 = 1.0, Kind::Real, "", [POS, None], "§1.2", "Smoothing length in units of the particle spacing (§1.2: the usual spacing equals h).";
+    h_inp: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.2", "Smoothing length in units of the particle spacing; 0 = by dimension: 1 (1D), 1.25 (2D), 1.3 (3D), where the lattice sums of the kernel and of its gradient are exact to 0.1% (1D, 2D) and 0.7% (3D).";
     kernel: String = "analytic", Kind::Choice(KERNELS), "", [None, None], "§1.3", "Kernel evaluation: analytic cubic spline or a lookup table.";
     dx: f64 = 0.0, Kind::Real, "cm", [NONNEG, None], "§4", "Particle spacing at part_mult = 1; 0 = chosen so that the builds fill nparticles.";
     restart_dumps: i64 = 10, Kind::Int, "", [None, None], "§2.2", "Number of s.## dumps evenly spaced over max_time; <= 0 none.";
@@ -739,4 +739,20 @@ pub fn parameters_markdown() -> String {
         out.push_str(&format!("| `{n}` | {u} | {d} |\n"));
     }
     out
+}
+
+impl Params {
+    /// The smoothing length in units of the particle spacing: `h_inp`, or
+    /// when it is 0 the value for the dimension (see docs/physics.md).
+    pub fn h_factor(&self) -> f64 {
+        if self.h_inp > 0.0 {
+            self.h_inp
+        } else {
+            match self.dimension {
+                1 => 1.0,
+                2 => 1.25,
+                _ => 1.3,
+            }
+        }
+    }
 }

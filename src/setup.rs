@@ -363,7 +363,7 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
                 g.contains(y, dim) && kept(y)
             });
             let vol: f64 = (0..dim).map(|i| cell[i]).product();
-            let h = p.h_inp * (0..dim).map(|i| cell[i]).fold(0.0, f64::max);
+            let h = p.h_factor() * (0..dim).map(|i| cell[i]).fold(0.0, f64::max);
             let v = b.velocity.unwrap_or(reg.velocity);
             made.push((
                 xp,

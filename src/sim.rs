@@ -521,6 +521,21 @@ pub fn run(
         st.step += 1;
         st.last_error = report.error;
         st.last_cou_mult = report.cou_mult;
+        if crate::boundary::bounce(&cfg.walls, &mut y.x, &mut y.v) > 0 {
+            // a particle crossed a wall: the rates belong to the bounced state
+            let mut rhs = Rhs {
+                cfg,
+                m: &m,
+                region: &region,
+                pnum: &pnum,
+                hist: &hist,
+                cs: &cs,
+                scratch: &mut scratch,
+                timers,
+                debug,
+            };
+            k1 = rhs.rates(st.time, &y)?;
+        }
         p.s.clone_from(&y);
         commit(p, &k1);
         hist.clone_from(&p.eos_hist);

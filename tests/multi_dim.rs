@@ -249,21 +249,33 @@ fn sod2d_follows_1d_exact() {
     assert!(r.y_spread < SOD2D_Y_SPREAD, "spread {}", r.y_spread);
 }
 
-/// The same deck at the default h = 1 spacing: the star pressures should
-/// still agree with p* (the physical truth); they do not.
+/// The same deck at h = 1 spacing (8 neighbours on the square lattice, the
+/// 1D default): the star pressures then miss p* by +12% / −3%, which is why
+/// the 2D default is 1.25 spacings (docs/physics.md). The test pins that the
+/// coarse choice really is worse, so the default is not an accident.
 #[test]
-#[ignore = "engine: in 2D at the default h_inp = 1 the star pressures are +12% / -3% off p* \
-            (15% jump across the contact); h_inp = 1.2 fixes it"]
-fn sod2d_default_h_contact_pressure() {
-    let r = sod2d(&[("    h_inp = 1.2\n", "")], "sod2d-h1");
-    for p in [r.star_p.0, r.star_p.1] {
-        let rel = (p - r.exact_p_star) / r.exact_p_star;
-        assert!(
-            rel.abs() < SOD2D_STAR_P_REL,
-            "star p {p} vs {}",
-            r.exact_p_star
-        );
-    }
+fn sod2d_at_one_spacing_is_worse_than_the_default() {
+    let coarse = sod2d(
+        &[("    dimension = 2\n", "    dimension = 2\n    h_inp = 1\n")],
+        "sod2d-h1",
+    );
+    let worst = |r: &Sod2d| {
+        [r.star_p.0, r.star_p.1]
+            .iter()
+            .map(|p| ((p - r.exact_p_star) / r.exact_p_star).abs())
+            .fold(0.0, f64::max)
+    };
+    let default = sod2d(&[], "sod2d-hdef");
+    assert!(
+        worst(&coarse) > SOD2D_STAR_P_REL,
+        "h = 1 spacing: {}",
+        worst(&coarse)
+    );
+    assert!(
+        worst(&default) < SOD2D_STAR_P_REL,
+        "default h: {}",
+        worst(&default)
+    );
 }
 
 // ---- 3D Sedov blast ----------------------------------------------------
