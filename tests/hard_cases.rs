@@ -3,7 +3,7 @@
 //! Noh problem. Each deck of inputs/ runs to its end; every dump must be
 //! free of NaN and of negative density or energy, and the L1 errors of
 //! ρ, u, p against the exact solution (tests/common) must stay below bounds
-//! set from the measured values (docs/validation-hard.md) plus a margin.
+//! set from the measured values (docs/validation.md) plus a margin.
 //!
 //! Exact initial data come from the deck (ρ, T → p = ρ R T/μ), not from the
 //! code's own s.00.
