@@ -77,9 +77,11 @@ impl Output {
     /// rows (those written up to the dump a restart starts from), drop the rest.
     pub fn resume_history(&mut self, rows: usize) -> Result<(), OutputError> {
         let path = self.path("history");
-        let text = std::fs::read_to_string(&path).map_err(|source| IoError::Open {
+        let text = std::fs::read_to_string(&path).map_err(|e| OutputError::Dump {
             path: path.clone(),
-            source,
+            msg: format!(
+                "cannot read the history file of the run to continue it (hist_dumps > 0): {e}"
+            ),
         })?;
         let mut kept = String::with_capacity(text.len());
         let mut data_rows = 0;

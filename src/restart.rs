@@ -129,15 +129,26 @@ fn check_matches(rs: &LoadedDump, s00: &LoadedDump, rs_path: &Path) -> Result<()
         ));
     }
     for i in 0..a.len() {
-        if a.pnum[i] != b.pnum[i]
-            || a.m[i].to_bits() != b.m[i].to_bits()
-            || a.region[i] != b.region[i]
-        {
-            return Err(err(
-                rs_path,
-                format!("particle {} of rs (pnum {}) does not match s.00 (pnum {}): they are not from the same run", i + 1, a.pnum[i], b.pnum[i]),
-            ));
-        }
+        let what = if a.pnum[i] != b.pnum[i] {
+            format!("pnum {} in rs, {} in s.00", a.pnum[i], b.pnum[i])
+        } else if a.m[i].to_bits() != b.m[i].to_bits() {
+            format!("mass {:e} g in rs, {:e} g in s.00", a.m[i], b.m[i])
+        } else if a.region[i] != b.region[i] {
+            format!(
+                "region {} in rs, {} in s.00",
+                a.region[i] + 1,
+                b.region[i] + 1
+            )
+        } else {
+            continue;
+        };
+        return Err(err(
+            rs_path,
+            format!(
+                "particle {} of rs does not match s.00 ({what}): they are not from the same run",
+                i + 1
+            ),
+        ));
     }
     Ok(())
 }
@@ -165,9 +176,87 @@ fn problem(dir: &Path, input: Option<&Path>) -> Result<Problem, DriverError> {
     Ok(pr)
 }
 
+/// The data folder of a restart must be a folder we can write in (the
+/// continued run rewrites the dump and the history there); checked first so
+/// a PATH that is a file is not reported as a missing rs.par inside it.
+fn check_dir(dir: &Path) -> Result<(), DriverError> {
+    let fail = |msg: String| {
+        Err(DriverError::DataDir {
+            path: dir.to_path_buf(),
+            msg,
+        })
+    };
+    if !dir.is_dir() {
+        return fail(if dir.exists() {
+            "not a folder (expected the folder of the run to restart, holding rs, rs.par and s.00)"
+                .into()
+        } else {
+            "no such folder (expected the folder of the run to restart, holding rs, rs.par and s.00)".into()
+        });
+    }
+    let probe = dir.join(format!(".sphc-write-test.{}", std::process::id()));
+    match std::fs::write(&probe, b"") {
+        Ok(()) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => fail(format!(
+            "cannot write here (a restart rewrites the dump and the history): {e}"
+        )),
+    }
+}
+
+/// `a.b.c` as numbers (pre-release or build suffixes of the last part dropped).
+fn parse_version(v: &str) -> Option<(u64, u64, u64)> {
+    let mut it = v.split('.');
+    let mut num = |last: bool| -> Option<u64> {
+        let w = it.next()?;
+        let w = if last {
+            w.split(['-', '+']).next().unwrap_or(w)
+        } else {
+            w
+        };
+        w.parse().ok()
+    };
+    let v = (num(false)?, num(false)?, num(true)?);
+    it.next().is_none().then_some(v)
+}
+
+/// A dump of the same CDAT format written by a newer (or unrecognised) code
+/// version is read, since the format version is the compatibility contract
+/// (docs/cdat.md §6), but the user is warned: its run may hold physics this
+/// code does not have. A newer *format* version is refused by the reader.
+fn version_warning(d: &LoadedDump, path: &Path) -> Option<String> {
+    let ours = env!("CARGO_PKG_VERSION");
+    let theirs = match d.meta.iter().find(|(k, _)| k == "code_version") {
+        Some((_, MetaValue::Str(s))) => s.as_str(),
+        // earlier versions wrote no code_version: nothing to warn about
+        None => return None,
+        Some((_, other)) => {
+            return Some(format!(
+                "{}: code_version {other:?} is not a version string; reading the dump as this sphc {ours}",
+                path.display()
+            ))
+        }
+    };
+    match (parse_version(theirs), parse_version(ours)) {
+        (Some(t), Some(o)) if t <= o => None,
+        (Some(_), Some(_)) => Some(format!(
+            "{}: written by sphc {theirs}, newer than this sphc {ours}; reading it as CDAT {} (columns this version does not know are skipped)",
+            path.display(),
+            crate::cdat::FORMAT_VERSION
+        )),
+        _ => Some(format!(
+            "{}: unrecognised code_version {theirs:?}; reading the dump as this sphc {ours}",
+            path.display()
+        )),
+    }
+}
+
 /// `sphc r [i FILE] [PATH]`.
 pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> {
     let dir: PathBuf = inv.path.clone().unwrap_or_else(|| PathBuf::from("."));
+    check_dir(&dir)?;
     let mut timers = Timers::new();
     timers.start(T::Setup);
     let pr = problem(&dir, inv.input.as_deref())?;
@@ -183,6 +272,11 @@ pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> 
     }
     let rs = dump::read_dump(&rs_path).map_err(|e| err(&rs_path, e.to_string()))?;
     let s00 = dump::read_dump(&s00_path).map_err(|e| err(&s00_path, e.to_string()))?;
+    for (d, p) in [(&rs, &rs_path), (&s00, &s00_path)] {
+        if let Some(w) = version_warning(d, p) {
+            eprintln!("sphc: warning: {w}");
+        }
+    }
     check_matches(&rs, &s00, &rs_path)?;
     if rs.dim != pr.params.dimension as usize {
         return Err(err(
