@@ -114,12 +114,15 @@ fn replace_line(text: &str, n: usize, f: impl Fn(&str) -> String) -> String {
         .collect()
 }
 
+/// Corrupts the prepared folder (given it and the full run's); returns the data folder to restart in.
+type Setup = Box<dyn Fn(&Path, &Path) -> PathBuf>;
+/// The fragments the message must contain, given the prepared folder.
+type Expect = Box<dyn Fn(&Path) -> Vec<String>>;
+
 struct Case {
     name: &'static str,
-    /// Corrupt the prepared folder; returns the data folder to restart in.
-    setup: Box<dyn Fn(&Path, &Path) -> PathBuf>,
-    /// Fragments the message must contain, given the data folder.
-    expect: Box<dyn Fn(&Path) -> Vec<String>>,
+    setup: Setup,
+    expect: Expect,
 }
 
 fn case(
