@@ -88,3 +88,8 @@ fn shock_tube_restarts_bit_for_bit() {
 fn shock_tube_restarts_bit_for_bit_on_two_threads() {
     check_restarts(&inputs().join("shock.inp"), 15, &[3, 11], "2");
 }
+
+#[test]
+fn sod2d_restarts_bit_for_bit_on_two_threads() {
+    check_restarts(&inputs().join("sod2d.inp"), 3, &[0, 1, 2], "2");
+}
