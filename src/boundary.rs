@@ -43,6 +43,8 @@ pub struct Ghosts {
     pub h: Vec<f64>,
     /// Index of the real particle each ghost mirrors.
     pub src: Vec<u32>,
+    /// The walls (bits, in wall order) whose reflections make the ghost.
+    pub mask: Vec<u8>,
 }
 
 impl Ghosts {
@@ -57,42 +59,64 @@ impl Ghosts {
         self.v.clear();
         self.h.clear();
         self.src.clear();
+        self.mask.clear();
     }
 }
 
 /// Make the ghosts of `walls` for real particles (x, v, h). Deterministic:
-/// ghosts appear in wall order, then particle order.
-pub fn make_ghosts(walls: &[Wall], x: &[Vec3], v: &[Vec3], h: &[f64], out: &mut Ghosts) {
+/// ghosts appear in wall order, then particle order, so any two ghosts keep
+/// their relative order whatever others are made.
+///
+/// With `skin` > 0 the set is made for reuse while particles move (see
+/// `physics`): a particle gets a ghost when d < (1 + skin)(h + h_max) + c,
+/// c being how far any particle lies beyond the wall.
+pub fn make_ghosts(walls: &[Wall], x: &[Vec3], v: &[Vec3], h: &[f64], skin: f64, out: &mut Ghosts) {
     out.clear();
     if walls.is_empty() {
         return;
     }
+    debug_assert!(walls.len() <= 8, "a ghost's walls fit in a u8 mask");
     let hmax = h.iter().cloned().fold(0.0, f64::max);
-    for wall in walls {
-        let a = wall.axis;
-        // mirror real particles, then the ghosts made by earlier walls
+    let dist = |wall: &Wall, p: &Vec3| match wall.side {
+        Side::Lo => p[wall.axis] - wall.pos,
+        Side::Hi => wall.pos - p[wall.axis],
+    };
+    for (w, wall) in walls.iter().enumerate() {
+        let crossing = x.iter().map(|p| -dist(wall, p)).fold(0.0, f64::max);
+        let reach = |hi: f64| (1.0 + skin) * (hi + hmax) + crossing;
+        // mirror real particles, then the ghosts made by earlier walls, by
+        // the same test, so that every pair with a ghost has its mirror
+        // pair and the walls do no work
         let n_prev = out.len();
         for i in 0..x.len() {
-            let d = match wall.side {
-                Side::Lo => x[i][a] - wall.pos,
-                Side::Hi => wall.pos - x[i][a],
-            };
-            if d < h[i] + hmax {
-                push_mirror(out, wall, x[i], v[i], h[i], i as u32);
+            if dist(wall, &x[i]) < reach(h[i]) {
+                push_mirror(out, wall, x[i], v[i], h[i], i as u32, 1 << w);
             }
         }
         for g in 0..n_prev {
-            let (gx, gv, gh, gs) = (out.x[g], out.v[g], out.h[g], out.src[g]);
-            let d = match wall.side {
-                Side::Lo => gx[a] - wall.pos,
-                Side::Hi => wall.pos - gx[a],
-            };
-            // the same test as for real particles, so that every pair with a
-            // ghost has its mirror pair and the walls do no work
-            if d < gh + hmax {
-                push_mirror(out, wall, gx, gv, gh, gs);
+            let (gx, gv, gh, gs, gm) = (out.x[g], out.v[g], out.h[g], out.src[g], out.mask[g]);
+            if dist(wall, &gx) < reach(gh) {
+                push_mirror(out, wall, gx, gv, gh, gs, gm | (1 << w));
             }
         }
+    }
+}
+
+/// Move existing ghosts with their sources: the same reflections, applied
+/// in wall order, to the sources' current position and velocity.
+pub fn update_ghosts(walls: &[Wall], x: &[Vec3], v: &[Vec3], h: &[f64], g: &mut Ghosts) {
+    for k in 0..g.len() {
+        let i = g.src[k] as usize;
+        let (mut gx, mut gv) = (x[i], v[i]);
+        for (w, wall) in walls.iter().enumerate() {
+            if g.mask[k] & (1 << w) != 0 {
+                gx[wall.axis] = 2.0 * wall.pos - gx[wall.axis];
+                gv[wall.axis] = -gv[wall.axis];
+            }
+        }
+        g.x[k] = gx;
+        g.v[k] = gv;
+        g.h[k] = h[i];
     }
 }
 
@@ -118,7 +142,7 @@ pub fn bounce(walls: &[Wall], x: &mut [Vec3], v: &mut [Vec3]) -> usize {
     n
 }
 
-fn push_mirror(out: &mut Ghosts, wall: &Wall, x: Vec3, v: Vec3, h: f64, src: u32) {
+fn push_mirror(out: &mut Ghosts, wall: &Wall, x: Vec3, v: Vec3, h: f64, src: u32, mask: u8) {
     let a = wall.axis;
     let mut gx = x;
     gx[a] = 2.0 * wall.pos - x[a];
@@ -128,6 +152,7 @@ fn push_mirror(out: &mut Ghosts, wall: &Wall, x: Vec3, v: Vec3, h: f64, src: u32
     out.v.push(gv);
     out.h.push(h);
     out.src.push(src);
+    out.mask.push(mask);
 }
 
 #[cfg(test)]
@@ -194,7 +219,7 @@ mod tests {
         let v = vec![Vec3::zeros(); 3];
         let h = vec![0.1, 0.12, 0.08];
         let mut g = Ghosts::default();
-        make_ghosts(&walls, &x, &v, &h, &mut g);
+        make_ghosts(&walls, &x, &v, &h, 0.0, &mut g);
         for i in 0..3 {
             for k in 0..g.len() {
                 let j = g.src[k] as usize;
@@ -243,7 +268,7 @@ mod tests {
             },
         ];
         let mut g = Ghosts::default();
-        make_ghosts(&walls, &x, &v, &h, &mut g);
+        make_ghosts(&walls, &x, &v, &h, 0.0, &mut g);
         // particle 0 gets an x-image, a y-image, and the corner image; particle 1 none
         assert_eq!(g.len(), 3);
         assert_eq!(g.x[0], Vec3::new(-0.1, 0.1, 0.0));
@@ -252,5 +277,16 @@ mod tests {
         assert_eq!(g.x[2], Vec3::new(-0.1, -0.1, 0.0));
         assert_eq!(g.v[2], Vec3::new(-1.0, -2.0, 0.0));
         assert!(g.src.iter().all(|&s| s == 0));
+        assert_eq!(g.mask, vec![0b01, 0b10, 0b11]);
+        // moved with their source, the ghosts are the mirror images again
+        let x2 = vec![Vec3::new(0.12, 0.07, 0.0), x[1]];
+        let v2 = vec![Vec3::new(0.5, -1.0, 0.0), v[1]];
+        update_ghosts(&walls, &x2, &v2, &h, &mut g);
+        let mut fresh = Ghosts::default();
+        make_ghosts(&walls, &x2, &v2, &h, 0.0, &mut fresh);
+        assert_eq!(
+            (g.x.clone(), g.v.clone()),
+            (fresh.x.clone(), fresh.v.clone())
+        );
     }
 }

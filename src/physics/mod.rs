@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use crate::boundary::{make_ghosts, Ghosts, Wall};
+use crate::boundary::{make_ghosts, update_ghosts, Ghosts, Wall};
 use crate::eos::Eos;
 use crate::kernel::{Kernel, KernelChoice};
 use crate::particles::{Evolved, Rates, Vec3};
@@ -103,6 +103,11 @@ pub struct Scratch {
     pos: Vec<Vec3>,
     h: Vec<f64>,
     nl: NeighbourList,
+    /// Positions and smoothing lengths when the lists were built.
+    x_ref: Vec<Vec3>,
+    h_ref: Vec<f64>,
+    /// Number of list builds (diagnostic).
+    pub builds: u64,
 }
 
 /// Output of the force loop for one particle.
@@ -116,10 +121,28 @@ struct Acc {
     visc_j: u32,
 }
 
+/// Candidate lists are built for pairs within (1 + SKIN)(h_i + h_j) and
+/// reused while every particle has moved, plus grown in h, by less than
+/// SKIN·h since the build: no pair within h_i + h_j can then be missing
+/// (docs/physics.md). Every sum filters the candidates by the exact pair
+/// rule and adds them in index order, and ghosts keep their relative order,
+/// so results do not depend on when the lists were built.
+pub const SKIN: f64 = 0.2;
+
 /// Ghosts, tree and neighbour lists for state `s`, left in `scratch`.
 fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &mut Timers) {
     timers.start(T::BuildTree);
-    make_ghosts(&cfg.walls, &s.x, &s.v, &s.h, &mut scratch.ghosts);
+    let n = s.len();
+    let reuse = scratch.x_ref.len() == n
+        && (0..n).all(|i| {
+            (s.x[i] - scratch.x_ref[i]).norm() + (s.h[i] - scratch.h_ref[i]).max(0.0)
+                <= SKIN * scratch.h_ref[i]
+        });
+    if reuse {
+        update_ghosts(&cfg.walls, &s.x, &s.v, &s.h, &mut scratch.ghosts);
+    } else {
+        make_ghosts(&cfg.walls, &s.x, &s.v, &s.h, SKIN, &mut scratch.ghosts);
+    }
     let g = &scratch.ghosts;
     scratch.pos.clear();
     scratch.pos.extend_from_slice(&s.x);
@@ -127,19 +150,31 @@ fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &
     scratch.h.clear();
     scratch.h.extend_from_slice(&s.h);
     scratch.h.extend_from_slice(&g.h);
-    let tree = Tree::build(&scratch.pos, &scratch.h, cfg.dim);
-    scratch.nl = neighbour_lists(
-        &tree,
-        &scratch.pos,
-        &scratch.h,
-        s.len(),
-        cfg.kernel.support(),
-    );
+    if !reuse {
+        let tree = Tree::build(&scratch.pos, &scratch.h, cfg.dim);
+        scratch.nl = neighbour_lists(
+            &tree,
+            &scratch.pos,
+            &scratch.h,
+            n,
+            (1.0 + SKIN) * cfg.kernel.support(),
+        );
+        scratch.x_ref.clone_from(&s.x);
+        scratch.h_ref.clone_from(&s.h);
+        scratch.builds += 1;
+    }
+}
+
+/// The exact pair rule (the tree's), applied to a candidate pair.
+#[inline]
+fn pair_in_reach(xi: &Vec3, xj: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
+    crate::tree::interacts(xi, xj, hi, hj, support)
 }
 
 /// Density by the sum of masses (eq. 2) over the lists in `scratch`.
 fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -> Vec<f64> {
     let k = &cfg.kernel;
+    let support = k.support();
     let (pos, hall, g, nl) = (&scratch.pos, &scratch.h, &scratch.ghosts, &scratch.nl);
     let n = s.len();
     (0..n)
@@ -148,6 +183,9 @@ fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -
             let mut sum = m[i] * k.w(0.0, s.h[i]);
             for &j in nl.of(i) {
                 let j = j as usize;
+                if !pair_in_reach(&pos[i], &pos[j], s.h[i], hall[j], support) {
+                    continue;
+                }
                 let mj = if j < n {
                     m[j]
                 } else {
@@ -201,6 +239,7 @@ pub fn evaluate(
 ) -> Result<Evaluation, PhysicsError> {
     let n = s.len();
     let k = &cfg.kernel;
+    let support = k.support();
     if cfg.continuity {
         neighbours(cfg, s, scratch, timers);
     }
@@ -274,6 +313,9 @@ pub fn evaluate(
             let mut out = Acc::default();
             for &j in nl.of(i) {
                 let j = j as usize;
+                if !pair_in_reach(&pos[i], &pos[j], s.h[i], hall[j], support) {
+                    continue;
+                }
                 let dx = pos[i] - pos[j];
                 let r = dx.norm();
                 if r == 0.0 {
@@ -371,6 +413,7 @@ fn balsara_factors<K: Kernel>(
     src: &(dyn Fn(usize) -> usize + Sync),
     vel: &(dyn Fn(usize) -> Vec3 + Sync),
 ) -> Vec<f64> {
+    let support = k.support();
     (0..s.len())
         .into_par_iter()
         .map(|i| {
@@ -378,6 +421,9 @@ fn balsara_factors<K: Kernel>(
             let mut curl = Vec3::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
+                if !pair_in_reach(&pos[i], &pos[j], s.h[i], hall[j], support) {
+                    continue;
+                }
                 let dx = pos[i] - pos[j];
                 let r = dx.norm();
                 if r == 0.0 {
