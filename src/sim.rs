@@ -181,23 +181,29 @@ impl System for Rhs<'_> {
         let n = y.len();
         let vec_comb = |base: &[Vec3], sel: fn(&Evaluation) -> &[Vec3], out: &mut Vec<Vec3>| {
             out.resize(n, Vec3::zeros());
-            out.par_iter_mut().enumerate().for_each(|(i, o)| {
-                let mut acc = base[i];
-                for (c, r) in terms {
-                    acc += (dt * c) * sel(r)[i];
-                }
-                *o = acc;
-            });
+            out.par_iter_mut()
+                .enumerate()
+                .with_min_len(crate::physics::MIN_CHUNK)
+                .for_each(|(i, o)| {
+                    let mut acc = base[i];
+                    for (c, r) in terms {
+                        acc += (dt * c) * sel(r)[i];
+                    }
+                    *o = acc;
+                });
         };
         let sca_comb = |base: &[f64], sel: fn(&Evaluation) -> &[f64], out: &mut Vec<f64>| {
             out.resize(base.len(), 0.0);
-            out.par_iter_mut().enumerate().for_each(|(i, o)| {
-                let mut acc = base[i];
-                for (c, r) in terms {
-                    acc += (dt * c) * sel(r)[i];
-                }
-                *o = acc;
-            });
+            out.par_iter_mut()
+                .enumerate()
+                .with_min_len(crate::physics::MIN_CHUNK)
+                .for_each(|(i, o)| {
+                    let mut acc = base[i];
+                    for (c, r) in terms {
+                        acc += (dt * c) * sel(r)[i];
+                    }
+                    *o = acc;
+                });
         };
         vec_comb(&y.x, |r| &r.rates.dx, &mut out.x);
         vec_comb(&y.v, |r| &r.rates.dv, &mut out.v);
@@ -210,6 +216,7 @@ impl System for Rhs<'_> {
         let with_rho = !y.rho.is_empty();
         (0..y.len())
             .into_par_iter()
+            .with_min_len(crate::physics::MIN_CHUNK)
             .map(|i| {
                 let (mut dx, mut dv) = (Vec3::zeros(), Vec3::zeros());
                 let (mut de, mut dh, mut dr) = (0.0, 0.0, 0.0);
@@ -413,6 +420,7 @@ fn smooth_energy(
     let nl = neighbour_lists(&tree, &p.s.x, &p.s.h, p.len(), k.support());
     let new: Vec<f64> = (0..p.len())
         .into_par_iter()
+        .with_min_len(crate::physics::MIN_CHUNK)
         .map(|i| {
             let mut num = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]) * p.s.e[i];
             let mut den = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]);

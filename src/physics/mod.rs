@@ -129,6 +129,10 @@ struct Acc {
 /// so results do not depend on when the lists were built.
 pub const SKIN: f64 = 0.2;
 
+/// Particles per parallel work item at the least: below this, rayon's
+/// overhead exceeds the work (a 500-particle shock tube).
+pub const MIN_CHUNK: usize = 256;
+
 /// Ghosts, tree and neighbour lists for state `s`, left in `scratch`.
 fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &mut Timers) {
     timers.start(T::BuildTree);
@@ -165,10 +169,12 @@ fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &
     }
 }
 
-/// The exact pair rule (the tree's), applied to a candidate pair.
+/// The exact pair rule (the tree's, r < support·h̄), applied to a candidate
+/// pair with separation dx = x_i − x_j; every loop uses this one test.
 #[inline]
-fn pair_in_reach(xi: &Vec3, xj: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
-    crate::tree::interacts(xi, xj, hi, hj, support)
+fn in_reach(dx: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
+    let reach = 0.5 * support * (hi + hj);
+    dx.x * dx.x + dx.y * dx.y + dx.z * dx.z < reach * reach
 }
 
 /// Density by the sum of masses (eq. 2) over the lists in `scratch`.
@@ -179,11 +185,12 @@ fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -
     let n = s.len();
     (0..n)
         .into_par_iter()
+        .with_min_len(crate::physics::MIN_CHUNK)
         .map(|i| {
             let mut sum = m[i] * k.w(0.0, s.h[i]);
             for &j in nl.of(i) {
                 let j = j as usize;
-                if !pair_in_reach(&pos[i], &pos[j], s.h[i], hall[j], support) {
+                if !in_reach(&(pos[i] - pos[j]), s.h[i], hall[j], support) {
                     continue;
                 }
                 let mj = if j < n {
@@ -253,6 +260,7 @@ pub fn evaluate(
     timers.start(T::Eos);
     let thermo: Vec<_> = (0..n)
         .into_par_iter()
+        .with_min_len(crate::physics::MIN_CHUNK)
         .map(|i| cfg.region_eos[c.region[i] as usize].from_rho_e(rho[i], s.e[i], c.hist[i]))
         .collect();
     let mut d = Derived {
@@ -295,33 +303,38 @@ pub fn evaluate(
         av_beta: cfg.av_beta,
         alt_pressure: cfg.alt_pressure,
     };
-    let side = |j: usize| {
-        let q = src(j);
-        Side {
-            m: c.m[q],
-            rho: d.rho[q],
-            p: d.p[q],
-            cs: d.cs[q],
-            v: vel(j),
-            balsara: bal(j),
-        }
-    };
+    // what each particle, real or ghost, brings to its pairs: built once
+    let sides: Vec<Side> = (0..pos.len())
+        .map(|j| {
+            let q = src(j);
+            Side {
+                m: c.m[q],
+                rho: d.rho[q],
+                p: d.p[q],
+                cs: d.cs[q],
+                v: vel(j),
+                balsara: bal(j),
+            }
+        })
+        .collect();
     let acc: Vec<Acc> = (0..n)
         .into_par_iter()
+        .with_min_len(crate::physics::MIN_CHUNK)
         .map(|i| {
-            let a = side(i);
+            let a = sides[i];
+            let (xi, hi) = (pos[i], s.h[i]);
             let mut out = Acc::default();
             for &j in nl.of(i) {
                 let j = j as usize;
-                if !pair_in_reach(&pos[i], &pos[j], s.h[i], hall[j], support) {
+                let dx = xi - pos[j];
+                if !in_reach(&dx, hi, hall[j], support) {
                     continue;
                 }
-                let dx = pos[i] - pos[j];
                 let r = dx.norm();
                 if r == 0.0 {
                     continue;
                 }
-                let h = 0.5 * (s.h[i] + hall[j]);
+                let h = 0.5 * (hi + hall[j]);
                 let (w, dw) = k.w_dw(r, h);
                 let geom = PairGeom {
                     dx,
@@ -330,7 +343,7 @@ pub fn evaluate(
                     w,
                     grad: dx * (dw / r),
                 };
-                let tm = hydro_pair(&a, &side(j), &geom, &pp);
+                let tm = hydro_pair(&a, &sides[j], &geom, &pp);
                 out.dv += tm.dv;
                 out.de += tm.de;
                 out.drho += tm.drho;
@@ -416,15 +429,16 @@ fn balsara_factors<K: Kernel>(
     let support = k.support();
     (0..s.len())
         .into_par_iter()
+        .with_min_len(crate::physics::MIN_CHUNK)
         .map(|i| {
             let mut div = 0.0;
             let mut curl = Vec3::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
-                if !pair_in_reach(&pos[i], &pos[j], s.h[i], hall[j], support) {
+                let dx = pos[i] - pos[j];
+                if !in_reach(&dx, s.h[i], hall[j], support) {
                     continue;
                 }
-                let dx = pos[i] - pos[j];
                 let r = dx.norm();
                 if r == 0.0 {
                     continue;
