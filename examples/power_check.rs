@@ -23,6 +23,7 @@ fn main() {
         region: &p.region,
         pnum: &p.pnum,
         hist: &p.eos_hist,
+        r0: &p.r0,
     };
     let mut s = p.s.clone();
     if !spec.physics.continuity {

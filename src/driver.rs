@@ -149,7 +149,7 @@ fn data_dir(inv: &Invocation, pr: &Problem) -> Result<PathBuf, DriverError> {
 fn check_supported(pr: &Problem) -> Result<(), DriverError> {
     let p = &pr.params;
     let span = |name: &str| pr.spans.get(name).cloned().unwrap_or_else(Span::builtin);
-    let checks: [(&str, bool); 11] = [
+    let checks: [(&str, bool); 12] = [
         ("x_sph", p.x_sph),
         ("av_g1", p.av_g1 != 0.0),
         ("av_g2", p.av_g2 != 0.0),
@@ -161,6 +161,7 @@ fn check_supported(pr: &Problem) -> Result<(), DriverError> {
         ("fragmentation", p.fragmentation),
         ("cylindrical", p.cylindrical),
         ("max_divides", p.max_divides > 0),
+        ("update_density", !p.update_density),
     ];
     for (name, on) in checks {
         if on {
@@ -301,6 +302,20 @@ pub fn spec_from_problem(
         smooth_vars: q.smooth_vars as u32,
         debug: q.debug,
         debug_part: q.debug_part as u64,
+        quiet: if q.eos_test {
+            None
+        } else if q.quiet_start {
+            Some(crate::eos::Phase::Vaporizing.code())
+        } else if q.quiet_start_solid {
+            Some(crate::eos::Phase::Melting.code())
+        } else {
+            None
+        },
+        region_quiet: pr
+            .regions
+            .iter()
+            .map(|r| r.params.no_quiet.is_none())
+            .collect(),
     })
 }
 

@@ -345,6 +345,14 @@ pub static FIELDS: &[Field] = &[
         |p, i| p.eos_hist[i],
         |p, i, v| p.eos_hist[i] = v,
     ),
+    real(
+        "r0",
+        "1",
+        Restart,
+        All,
+        |p, i| p.r0[i],
+        |p, i, v| p.r0[i] = v,
+    ),
     Field {
         continuity_only: true,
         ..real(
@@ -466,7 +474,7 @@ pub fn fields(opts: &DumpOptions) -> Result<Vec<&'static Field>, DumpError> {
 /// getter indexes it.
 fn check_store(p: &Particles, continuity: bool) -> Result<(), DumpError> {
     let n = p.len();
-    let lens: [(&'static str, usize); 16] = [
+    let lens: [(&'static str, usize); 17] = [
         ("s.x", p.s.x.len()),
         ("s.v", p.s.v.len()),
         ("s.e", p.s.e.len()),
@@ -479,6 +487,7 @@ fn check_store(p: &Particles, continuity: bool) -> Result<(), DumpError> {
         ("t", p.t.len()),
         ("phase", p.phase.len()),
         ("eos_hist", p.eos_hist.len()),
+        ("r0", p.r0.len()),
         ("art_visc", p.art_visc.len()),
         ("rhodelv", p.rhodelv.len()),
         ("a", p.a.len()),
@@ -700,7 +709,7 @@ mod tests {
             names(&o(1, false)),
             [
                 "x", "vx", "density", "temp", "energy", "h", "pressure", "phase", "mass", "region",
-                "pnum", "material", "eos_hist"
+                "pnum", "material", "eos_hist", "r0"
             ]
         );
         assert_eq!(names(&o(2, true)), ["x", "y", "density", "phase", "region"]);

@@ -87,6 +87,8 @@ pub struct Particles {
     pub phase: Vec<i32>,
     /// Per-particle EOS history variable (porosity for crush-type EOSs; 0 otherwise).
     pub eos_hist: Vec<f64>,
+    /// Quiet-start density correction ρ_setup/ρ_sum(t = 0) (§2.6); 1 where none.
+    pub r0: Vec<f64>,
 
     // --- diagnostics from the last force evaluation (dump_eos / dump_accel) ---
     /// Largest artificial-viscosity Π_ij·ρ̄/c̄² ... see physics::hydro; dimensionless.
@@ -154,6 +156,7 @@ impl Particles {
         self.cs.push(0.0);
         self.phase.push(0);
         self.eos_hist.push(0.0);
+        self.r0.push(1.0);
         self.art_visc.push(0.0);
         self.rhodelv.push(0.0);
         self.a.push(Vec3::zeros());

@@ -38,6 +38,12 @@ pub struct RunSpec {
     pub screen: ScreenMode,
     /// Kernel-smoothing passes of the initial energy (§4.1 smooth_vars).
     pub smooth_vars: u32,
+    /// Quiet start (§2.6): particles whose setup phase code is below this
+    /// (MELTING for quiet_start_solid, VAPORIZING for quiet_start) start at the
+    /// setup density; None = off.
+    pub quiet: Option<i32>,
+    /// Per region: quiet start allowed (false for `no_quiet` regions).
+    pub region_quiet: Vec<bool>,
     /// Debug traces (`debug = true` or `sphc d`): a line per phase of every
     /// evaluation, and full details of particle `debug_part` (pnum; 0 = none).
     pub debug: bool,
@@ -145,10 +151,7 @@ impl Totals {
 /// The physics as a [`System`] for the stepper.
 struct Rhs<'a> {
     cfg: &'a PhysicsConfig,
-    m: &'a [f64],
-    region: &'a [u32],
-    pnum: &'a [u64],
-    hist: &'a [f64],
+    c: Consts<'a>,
     /// Sound speeds of the committed state: scales of the error norm.
     cs: &'a [f64],
     scratch: &'a mut Scratch,
@@ -163,15 +166,9 @@ impl System for Rhs<'_> {
     type Error = PhysicsError;
 
     fn rates(&mut self, t: f64, y: &Evolved) -> Result<Evaluation, PhysicsError> {
-        let c = Consts {
-            m: self.m,
-            region: self.region,
-            pnum: self.pnum,
-            hist: self.hist,
-        };
-        let r = evaluate(self.cfg, c, t, y, self.scratch, self.timers);
+        let r = evaluate(self.cfg, self.c, t, y, self.scratch, self.timers);
         if let Some(part) = self.debug {
-            trace(t, y, self.pnum, part, &r);
+            trace(t, y, self.c.pnum, part, &r);
         }
         self.timers.start(T::Step);
         r
@@ -340,6 +337,51 @@ fn trace(
     }
 }
 
+/// The per-particle constants the physics reads, from the store.
+fn consts(p: &Particles) -> Consts<'_> {
+    let quiet = p.r0.iter().any(|&f| f != 1.0);
+    Consts {
+        m: &p.m,
+        region: &p.region,
+        pnum: &p.pnum,
+        hist: &p.eos_hist,
+        r0: if quiet { &p.r0 } else { &[] },
+    }
+}
+
+fn rhs<'a>(
+    cfg: &'a PhysicsConfig,
+    p: &'a Particles,
+    scratch: &'a mut Scratch,
+    timers: &'a mut Timers,
+    debug: Option<Option<usize>>,
+) -> Rhs<'a> {
+    Rhs {
+        cfg,
+        c: consts(p),
+        cs: &p.cs,
+        scratch,
+        timers,
+        debug,
+    }
+}
+
+/// Quiet start ends for a particle that melts or vaporizes (§2.6): its
+/// correction is set to 1 for good. True if any changed.
+fn release_quiet(spec: &RunSpec, p: &mut Particles) -> bool {
+    let Some(limit) = spec.quiet else {
+        return false;
+    };
+    let mut changed = false;
+    for i in 0..p.len() {
+        if p.r0[i] != 1.0 && p.phase[i] >= limit {
+            p.r0[i] = 1.0;
+            changed = true;
+        }
+    }
+    changed
+}
+
 /// Copy an evaluation's derived fields into the particle store (the state it was evaluated at is now current).
 fn commit(p: &mut Particles, ev: &Evaluation) {
     let d = &ev.derived;
@@ -365,40 +407,40 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
         p.s.rho.clear();
     }
     let mut scratch = Scratch::default();
-    let rho = {
-        let c = Consts {
-            m: &p.m,
-            region: &p.region,
-            pnum: &p.pnum,
-            hist: &p.eos_hist,
-        };
-        crate::physics::density(cfg, c, 0.0, &p.s, &mut scratch, timers)?
-    };
+    p.r0.iter_mut().for_each(|f| *f = 1.0);
+    let rho = crate::physics::density(cfg, consts(p), 0.0, &p.s, &mut scratch, timers)?;
     timers.start(T::Eos);
     for i in 0..p.len() {
-        let rho = rho[i];
-        let eos = &cfg.region_eos[p.region[i] as usize];
-        let th = eos
-            .from_rho_t(rho, p.t[i], p.eos_hist[i])
-            .map_err(|source| RunError::SetupEos {
-                pnum: p.pnum[i],
-                region: spec.region_names[p.region[i] as usize].clone(),
-                source,
-            })?;
+        let region = p.region[i] as usize;
+        let eos = &cfg.region_eos[region];
+        let fail = |source| RunError::SetupEos {
+            pnum: p.pnum[i],
+            region: spec.region_names[region].clone(),
+            source,
+        };
+        let mut th = eos
+            .from_rho_t(rho[i], p.t[i], p.eos_hist[i])
+            .map_err(fail)?;
+        // Quiet start (§2.6): a solid (or, with quiet_start, liquid) particle
+        // starts at exactly the setup density, the correction kept as r0.
+        let quiet = !cfg.continuity
+            && spec.region_quiet[region]
+            && spec.quiet.is_some_and(|limit| th.phase.code() < limit);
+        if quiet {
+            p.r0[i] = p.rho[i] / rho[i];
+            th = eos
+                .from_rho_t(p.rho[i], p.t[i], p.eos_hist[i])
+                .map_err(fail)?;
+        } else {
+            p.rho[i] = rho[i];
+        }
         p.s.e[i] = th.e;
-        p.rho[i] = rho;
     }
     for _ in 0..spec.smooth_vars {
         smooth_energy(spec, p, &mut scratch, timers)?;
     }
     // the derived fields of the initial state, as the run will compute them
-    let c = Consts {
-        m: &p.m,
-        region: &p.region,
-        pnum: &p.pnum,
-        hist: &p.eos_hist,
-    };
-    let ev = evaluate(cfg, c, 0.0, &p.s, &mut scratch, timers)?;
+    let ev = evaluate(cfg, consts(p), 0.0, &p.s, &mut scratch, timers)?;
     commit(p, &ev);
     timers.stop();
     Ok(())
@@ -463,51 +505,24 @@ pub fn run(
     let n_regions = spec.region_names.len();
     let mut y = p.s.clone();
     let mut y_tmp = Evolved::default();
-    let (m, region, pnum) = (p.m.clone(), p.region.clone(), p.pnum.clone());
-    let mut hist = p.eos_hist.clone();
-    let mut cs = p.cs.clone();
     let mut scratch = Scratch::default();
     let debug = spec
         .debug
-        .then(|| pnum.iter().position(|&q| q == spec.debug_part));
-    let mut k1 = {
-        let mut rhs = Rhs {
-            cfg,
-            m: &m,
-            region: &region,
-            pnum: &pnum,
-            hist: &hist,
-            cs: &cs,
-            scratch: &mut scratch,
-            timers,
-            debug,
-        };
-        rhs.rates(st.time, &y)?
-    };
+        .then(|| p.pnum.iter().position(|&q| q == spec.debug_part));
+    let mut k1 = rhs(cfg, p, &mut scratch, timers, debug).rates(st.time, &y)?;
     // The derived fields of the starting state, exactly as the last step of
     // an uninterrupted run left them (a restart reads only the evolved state).
     commit(p, &k1);
-    cs.clone_from(&p.cs);
     let history_eos = cfg.region_eos.iter().any(|e| e.has_history());
     while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
         let t_next_dump = next_time(spec.max_time, spec.restart_dumps, st.n_restart)
             .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
             .min(spec.max_time);
         let report = {
-            let mut rhs = Rhs {
-                cfg,
-                m: &m,
-                region: &region,
-                pnum: &pnum,
-                hist: &hist,
-                cs: &cs,
-                scratch: &mut scratch,
-                timers,
-                debug,
-            };
-            rhs.timers.start(T::Step);
+            let mut sys = rhs(cfg, p, &mut scratch, timers, debug);
+            sys.timers.start(T::Step);
             stepper::step(
-                &mut rhs,
+                &mut sys,
                 &spec.stepper,
                 &mut st.stepper,
                 st.time,
@@ -529,41 +544,18 @@ pub fn run(
         st.step += 1;
         st.last_error = report.error;
         st.last_cou_mult = report.cou_mult;
-        if crate::boundary::bounce(&cfg.walls, &mut y.x, &mut y.v) > 0 {
-            // a particle crossed a wall: the rates belong to the bounced state
-            let mut rhs = Rhs {
-                cfg,
-                m: &m,
-                region: &region,
-                pnum: &pnum,
-                hist: &hist,
-                cs: &cs,
-                scratch: &mut scratch,
-                timers,
-                debug,
-            };
-            k1 = rhs.rates(st.time, &y)?;
-        }
+        // a particle that crossed a wall is bounced back
+        let bounced = crate::boundary::bounce(&cfg.walls, &mut y.x, &mut y.v) > 0;
         p.s.clone_from(&y);
         commit(p, &k1);
-        hist.clone_from(&p.eos_hist);
-        cs.clone_from(&p.cs);
-        if history_eos {
-            // The first-same-as-last rates were evaluated with the history
-            // committed before this step; re-evaluate with the new one, so
-            // the next step depends only on the committed state (as after a restart).
-            let mut rhs = Rhs {
-                cfg,
-                m: &m,
-                region: &region,
-                pnum: &pnum,
-                hist: &hist,
-                cs: &cs,
-                scratch: &mut scratch,
-                timers,
-                debug,
-            };
-            k1 = rhs.rates(st.time, &y)?;
+        // The first-same-as-last rates belong to the state before these
+        // commits; where a commit changed what the rates depend on (a bounce,
+        // a new EOS history, a released quiet start), evaluate them again so
+        // the next step depends only on the committed state (as after a restart).
+        let released = release_quiet(spec, p);
+        if bounced || history_eos || released {
+            k1 = rhs(cfg, p, &mut scratch, timers, debug).rates(st.time, &y)?;
+            commit(p, &k1);
         }
 
         timers.start(T::Io);

@@ -82,3 +82,56 @@ fn copper_at_2_km_s_gives_its_hugoniot_pressure() {
     );
     assert!((u - up).abs() / up < UP_TOL, "up = {u} vs {up}");
 }
+
+/// The same aluminium impact with the sum-of-masses density and the default
+/// quiet start (§2.6) instead of the continuity equation: every solid
+/// particle starts at exactly its setup density and zero pressure, the
+/// correction r0 at a free 1D surface is the analytic ratio of the bulk
+/// lattice sum to the edge sum, (1)/(2/3·(1 + 1/4)) = 1.2 at h = spacing,
+/// and the shocked state is again the Hugoniot state.
+#[test]
+fn quiet_start_gives_zero_initial_pressure_and_the_hugoniot_state() {
+    let text = std::fs::read_to_string(inputs().join("flyer_al.inp")).unwrap();
+    let text = text
+        .replace("continuity = true", "continuity = false")
+        .replace("max_time = 1.0e-6", "max_time = 0.2e-6")
+        .replace("restart_dumps = 10", "restart_dumps = 2");
+    let pr = sphc::problem::load_str(&text, "quiet.inp", Some(&inputs())).unwrap();
+    let dir = scratch("quiet");
+    sphc::driver::run_problem(&pr, &dir, ScreenMode::Quiet, false).unwrap();
+    let d0 = sphc::dump::read_dump(&dir.join("s.00")).unwrap().particles;
+    let rho0 = pr.materials.get(pr.materials.find("al6061").unwrap()).rho_0;
+    for i in 0..d0.len() {
+        assert_eq!(d0.rho[i], rho0, "particle {i} starts at the setup density");
+        assert!(
+            d0.p[i].abs() < 1e-6 * 8e10,
+            "particle {i} starts at zero pressure: {}",
+            d0.p[i]
+        );
+    }
+    let (first, last) = (0, d0.len() - 1);
+    assert!(
+        (d0.r0[first] - 1.2).abs() < 1e-12 && (d0.r0[last] - 1.2).abs() < 1e-12,
+        "{} {}",
+        d0.r0[first],
+        d0.r0[last]
+    );
+    assert!(
+        d0.r0[first + 2..last - 1]
+            .iter()
+            .all(|&f| (f - 1.0).abs() < 1e-12),
+        "interior particles need no correction"
+    );
+    let d = sphc::dump::read_dump(&dir.join("s.02")).unwrap().particles;
+    let m = &pr.materials.materials[pr.materials.find("al6061").unwrap()];
+    let up = 0.5e5;
+    let us = m.cs_0 + m.s_shock * up;
+    let p_h = m.rho_0 * us * up;
+    let t = 0.2e-6;
+    let sel: Vec<usize> = (0..d.len())
+        .filter(|&i| (d.s.x[i].x - up * t).abs() < 0.25 * (us - up) * t)
+        .collect();
+    let p = median(sel.iter().map(|&i| d.p[i]).collect());
+    assert!((p - p_h).abs() / p_h < HUGONIOT_TOL, "P = {p:e} vs {p_h:e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

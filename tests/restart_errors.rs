@@ -207,7 +207,7 @@ fn every_corrupt_restart_input_is_a_clear_error() {
                 vec![
                     named(d, "rs"),
                     format!("rs:{row100}:"),
-                    "values for 13 columns".into(),
+                    format!("values for {} columns", shock_columns()),
                 ]
             },
         ),
@@ -262,7 +262,11 @@ fn every_corrupt_restart_input_is_a_clear_error() {
                 vec![
                     named(d, "rs"),
                     format!("rs:{row10}:"),
-                    "12 values for 13 columns".into(),
+                    format!(
+                        "{} values for {} columns",
+                        shock_columns() - 1,
+                        shock_columns()
+                    ),
                 ]
             },
         ),
@@ -456,4 +460,14 @@ fn newer_code_version_of_the_same_format_restarts_with_a_warning() {
             "{name} differs from the uninterrupted run"
         );
     }
+}
+
+/// The number of columns of a 1D restart dump of the shock deck, from the
+/// dump field table itself (so a new restart column does not break these tests).
+fn shock_columns() -> usize {
+    let opts = sphc::dump::DumpOptions {
+        dim: 1,
+        ..Default::default()
+    };
+    sphc::dump::fields(&opts).unwrap().len()
 }

@@ -94,6 +94,8 @@ pub struct Consts<'a> {
     pub pnum: &'a [u64],
     /// Committed EOS history (porosity).
     pub hist: &'a [f64],
+    /// Quiet-start density corrections (§2.6); empty when no particle has one.
+    pub r0: &'a [f64],
 }
 
 /// Scratch kept between evaluations (ghosts, combined arrays).
@@ -220,7 +222,12 @@ pub fn density(
     } else {
         neighbours(cfg, s, scratch, timers);
         timers.start(T::Density);
-        sum_density(cfg, c.m, s, scratch)
+        let mut rho = sum_density(cfg, c.m, s, scratch);
+        // quiet start: the summed density scaled to the setup density (§2.6)
+        for (r, f) in rho.iter_mut().zip(c.r0) {
+            *r *= f;
+        }
+        rho
     };
     for (i, &r) in rho.iter().enumerate() {
         if !(r > 0.0 && r.is_finite()) {
