@@ -410,7 +410,7 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
     p.r0.iter_mut().for_each(|f| *f = 1.0);
     let rho = crate::physics::density(cfg, consts(p), 0.0, &p.s, &mut scratch, timers)?;
     timers.start(T::Eos);
-    for i in 0..p.len() {
+    for (i, &rho_sum) in rho.iter().enumerate() {
         let region = p.region[i] as usize;
         let eos = &cfg.region_eos[region];
         let fail = |source| RunError::SetupEos {
@@ -427,12 +427,12 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
             && spec.region_quiet[region]
             && spec.quiet.is_some_and(|limit| th.phase.code() < limit);
         if quiet {
-            p.r0[i] = p.rho[i] / rho[i];
+            p.r0[i] = p.rho[i] / rho_sum;
             th = eos
                 .from_rho_t(p.rho[i], p.t[i], p.eos_hist[i])
                 .map_err(fail)?;
         } else {
-            p.rho[i] = rho[i];
+            p.rho[i] = rho_sum;
         }
         p.s.e[i] = th.e;
     }

@@ -171,6 +171,8 @@ const MAX_RETRIES: u32 = 40;
 /// Advance y (with its rates k1 at t) by one accepted step, no longer than
 /// `dt_limit` (a dump or end time ahead). On return y holds the new state
 /// and k1 the rates there (first same as last).
+// The state, its rates and the scratch state are separate borrows of the caller's.
+#[allow(clippy::too_many_arguments)]
 pub fn step<S: System>(
     sys: &mut S,
     cfg: &StepperConfig,
@@ -211,7 +213,7 @@ where
         } else {
             MAX_GROW
         };
-        if cfg.error_control && !(ratio <= 1.5) {
+        if cfg.error_control && (ratio.is_nan() || ratio > 1.5) {
             // retry smaller
             retries += 1;
             st.retries += 1;

@@ -378,8 +378,7 @@ pub fn evaluate(
     d.visc = Vec::with_capacity(n);
     d.rhodelv = Vec::with_capacity(n);
     d.a = Vec::with_capacity(n);
-    for i in 0..n {
-        let o = &acc[i];
+    for (i, o) in acc.iter().enumerate() {
         rates.dx[i] = s.v[i];
         rates.dv[i] = o.dv;
         rates.de[i] = o.de;
