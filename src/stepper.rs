@@ -246,8 +246,11 @@ where
         if cou > st.max_cou_mult {
             st.max_cou_mult = cou;
         }
-        let base = if clipped && retries == 0 { dt } else { dt_try };
-        let next = if !cfg.error_control {
+        // A step shortened to land on an output time says nothing about the
+        // planned one: that is kept for the next step, rules and all.
+        let shortened = clipped && retries == 0;
+        let base = if shortened { dt } else { dt_try };
+        let next = if !cfg.error_control || shortened {
             base
         } else if ratio < 0.5 {
             if st.no_grow {
@@ -260,7 +263,9 @@ where
         } else {
             base * rk_fact.clamp(MIN_SHRINK, 1.0)
         };
-        st.no_grow = cfg.error_control && (retries > 0 || ratio >= 0.7);
+        if !shortened {
+            st.no_grow = cfg.error_control && (retries > 0 || ratio >= 0.7);
+        }
         st.dt_fact = if st.dt > 0.0 { next / st.dt } else { 1.0 };
         st.dt = next;
         return Ok(StepReport {
@@ -398,6 +403,32 @@ mod tests {
         let (_, retries, evals, steps, _) = integrate(1e-4, 1.0);
         assert_eq!(retries, 0);
         assert_eq!(evals, 1 + 3 * steps);
+    }
+
+    #[test]
+    fn a_step_shortened_for_output_keeps_the_planned_step() {
+        let mut sys = Decay {
+            lambda: -1.0,
+            evals: 0,
+        };
+        let cfg = StepperConfig {
+            err_tol: 1e-4,
+            error_control: true,
+            max_cou_mult: 100.0,
+            courant: 0.5,
+            first_step: 0.1,
+        };
+        let mut st = StepperState {
+            dt: 0.2,
+            ..Default::default()
+        };
+        let (mut y, mut tmp) = (1.0, 0.0);
+        let mut k = sys.rates(0.0, &y).unwrap();
+        // an output time 1e-3 ahead: the step is cut to it, its error is tiny
+        let r = step(&mut sys, &cfg, &mut st, 0.0, &mut y, &mut k, &mut tmp, 1e-3).unwrap();
+        assert_eq!(r.dt, 1e-3);
+        assert_eq!(st.dt, 0.2, "the planned step is neither grown nor shrunk");
+        assert!(!st.no_grow);
     }
 
     #[test]
