@@ -319,6 +319,20 @@ pub fn spec_from_problem(
     })
 }
 
+/// The restart-dump columns a run writes (§2.2 groups as the deck asks).
+pub fn dump_options(pr: &Problem, spec: &RunSpec) -> DumpOptions {
+    let q = &pr.params;
+    DumpOptions {
+        dim: spec.physics.dim,
+        dump_eos: q.dump_eos,
+        dump_accel: q.dump_accel,
+        dump_rad: q.dump_rad,
+        plot: false,
+        plot_extra: pr.plot_vars.clone(),
+        continuity: spec.physics.continuity,
+    }
+}
+
 /// Set up, initialise and (unless `setup_only`) run a validated problem,
 /// writing everything into `dir`.
 pub fn run_problem(
@@ -348,15 +362,7 @@ pub fn run_problem_with(
     spec.debug |= debug;
     sim::initialise(&spec, &mut p, &mut timers)?;
     let q = &pr.params;
-    let dump_opts = DumpOptions {
-        dim: spec.physics.dim,
-        dump_eos: q.dump_eos,
-        dump_accel: q.dump_accel,
-        dump_rad: q.dump_rad,
-        plot: false,
-        plot_extra: pr.plot_vars.clone(),
-        continuity: spec.physics.continuity,
-    };
+    let dump_opts = dump_options(pr, &spec);
     let mut out = Output::new(
         dir.to_path_buf(),
         screen,

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use crate::cdat::MetaValue;
 use crate::cli::Invocation;
 use crate::driver::{inputs_dir, DriverError};
-use crate::dump::{self, DumpOptions, LoadedDump};
+use crate::dump::{self, LoadedDump};
 use crate::output::{Output, ScreenMode};
 use crate::problem::Problem;
 use crate::sim::{self, RunState, Totals};
@@ -300,15 +300,7 @@ pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> 
         p.s.rho.clear();
     }
     let q = &pr.params;
-    let dump_opts = DumpOptions {
-        dim: spec.physics.dim,
-        dump_eos: q.dump_eos,
-        dump_accel: q.dump_accel,
-        dump_rad: q.dump_rad,
-        plot: false,
-        plot_extra: pr.plot_vars.clone(),
-        continuity: spec.physics.continuity,
-    };
+    let dump_opts = crate::driver::dump_options(&pr, &spec);
     let mut out = Output::new(
         dir.clone(),
         screen,

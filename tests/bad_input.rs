@@ -3,29 +3,11 @@
 //! is a file) and what was expected, no panic, and nothing left in the data
 //! folder (no s.00, no half-written *.tmp.* file).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::runs::TempDir;
+use std::path::Path;
 use std::process::{Command, Output};
-
-/// A fresh, empty folder for one test; removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let d = std::env::temp_dir().join(format!("sphc-bad-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("create temp dir");
-        TempDir(d)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 fn shock_text() -> String {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs/shock.inp");

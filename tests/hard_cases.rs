@@ -10,97 +10,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
 use common::noh::{noh_post_shock, noh_riemann, noh_shock_speed};
 use common::riemann::{Prim, Riemann};
+use common::runs::{assert_sane, meta_time, run_deck, Run};
 use common::{l1_error, plateau_mean, shock_position_from, Side};
-use sphc::dump::{read_dump, LoadedDump};
+use sphc::dump::LoadedDump;
 use sphc::eos::R_GAS;
-
-/// A run in its own temporary folder, removed on drop.
-struct Run {
-    dir: PathBuf,
-}
-
-impl Drop for Run {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-fn inputs() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")
-}
-
-/// Run `inputs/<deck>` (with textual `edits` applied) in a fresh folder.
-fn run_deck(deck: &str, edits: &[(&str, &str)], tag: &str) -> Run {
-    let mut text = std::fs::read_to_string(inputs().join(deck)).expect("deck");
-    for (from, to) in edits {
-        assert!(text.contains(from), "{deck}: no `{from}` to edit");
-        text = text.replace(from, to);
-    }
-    let dir = std::env::temp_dir().join(format!("sphc-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let run = Run { dir };
-    let pr =
-        sphc::problem::load_str(&text, deck, Some(&inputs())).unwrap_or_else(|e| panic!("{e}"));
-    sphc::driver::run_problem(&pr, &run.dir, sphc::output::ScreenMode::Quiet, false)
-        .unwrap_or_else(|e| panic!("{deck}: {e}"));
-    run
-}
-
-impl Run {
-    /// Every restart dump, in order s.00, s.01, ...
-    fn dumps(&self) -> Vec<LoadedDump> {
-        (0..100)
-            .map(|k| self.dir.join(format!("s.{k:02}")))
-            .take_while(|p| p.exists())
-            .map(|p| read_dump(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
-            .collect()
-    }
-    fn history(&self) -> sphc::cdat::Table {
-        let path = self.dir.join("history");
-        let text = std::fs::read_to_string(&path).expect("history");
-        sphc::cdat::read_table(&text, &path).expect("history table")
-    }
-}
-
-fn meta_time(d: &LoadedDump) -> f64 {
-    d.meta
-        .iter()
-        .find(|(k, _)| k == "time")
-        .and_then(|(_, v)| match v {
-            sphc::cdat::MetaValue::Num(x) => Some(*x),
-            _ => None,
-        })
-        .expect("time in dump")
-}
-
-/// No NaN anywhere, density and specific energy positive, in every dump.
-fn assert_sane(name: &str, dumps: &[LoadedDump]) {
-    for (k, d) in dumps.iter().enumerate() {
-        let p = &d.particles;
-        for i in 0..p.len() {
-            let finite = p.s.x[i]
-                .iter()
-                .chain(p.s.v[i].iter())
-                .all(|c| c.is_finite())
-                && p.rho[i].is_finite()
-                && p.p[i].is_finite()
-                && p.s.e[i].is_finite();
-            assert!(finite, "{name} s.{k:02}: particle {} not finite", p.pnum[i]);
-            assert!(
-                p.rho[i] > 0.0 && p.s.e[i] > 0.0,
-                "{name} s.{k:02}: particle {} has rho {} e {}",
-                p.pnum[i],
-                p.rho[i],
-                p.s.e[i]
-            );
-        }
-    }
-}
 
 /// Particle samples (x, ρ, u, p, volume m/ρ) with x in [xa, xb].
 struct Samples {
@@ -179,7 +94,9 @@ const BLAST_ECHECK: f64 = 5.0e-3;
 fn blast_tube_1e5() {
     let run = run_deck("blast.inp", &[], "blast");
     let dumps = run.dumps();
-    assert_sane("blast", &dumps);
+    for (k, d) in dumps.iter().enumerate() {
+        assert_sane(&format!("blast s.{k:02}"), d);
+    }
     let last = dumps.last().unwrap();
     let t = meta_time(last);
     assert!((t - 1.316e-8).abs() < 1e-20, "ended at {t}");
@@ -229,7 +146,9 @@ const T123_WINDOW: f64 = 0.6;
 fn toro_123() {
     let run = run_deck("toro123.inp", &[], "toro123");
     let dumps = run.dumps();
-    assert_sane("toro123", &dumps);
+    for (k, d) in dumps.iter().enumerate() {
+        assert_sane(&format!("toro123 s.{k:02}"), d);
+    }
     let last = dumps.last().unwrap();
     let t = meta_time(last);
     let p0 = pg_p(1.0, 300.0);
@@ -294,7 +213,9 @@ const NOH_WINDOW: f64 = 0.45;
 fn planar_noh() {
     let run = run_deck("noh.inp", &[], "noh");
     let dumps = run.dumps();
-    assert_sane("noh", &dumps);
+    for (k, d) in dumps.iter().enumerate() {
+        assert_sane(&format!("noh s.{k:02}"), d);
+    }
     let last = dumps.last().unwrap();
     let t = meta_time(last);
     let p0 = pg_p(1.0, 1.0);

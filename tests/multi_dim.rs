@@ -11,82 +11,11 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
 use common::riemann::{Prim, Riemann};
+use common::runs::{assert_sane, meta_time, run_deck, Run};
 use common::{shock_position_from, Side};
-use sphc::dump::{read_dump, LoadedDump};
+use sphc::dump::LoadedDump;
 use sphc::eos::R_GAS;
-
-struct Run {
-    dir: PathBuf,
-}
-
-impl Drop for Run {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-fn inputs() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")
-}
-
-fn run_deck(deck: &str, edits: &[(&str, &str)], tag: &str) -> Run {
-    let mut text = std::fs::read_to_string(inputs().join(deck)).expect("deck");
-    for (from, to) in edits {
-        assert!(text.contains(from), "{deck}: no `{from}` to edit");
-        text = text.replace(from, to);
-    }
-    let dir = std::env::temp_dir().join(format!("sphc-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let run = Run { dir };
-    let pr =
-        sphc::problem::load_str(&text, deck, Some(&inputs())).unwrap_or_else(|e| panic!("{e}"));
-    sphc::driver::run_problem(&pr, &run.dir, sphc::output::ScreenMode::Quiet, false)
-        .unwrap_or_else(|e| panic!("{deck}: {e}"));
-    run
-}
-
-impl Run {
-    fn dump(&self, k: usize) -> LoadedDump {
-        let p = self.dir.join(format!("s.{k:02}"));
-        read_dump(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-    }
-    fn column(&self, name: &str) -> Vec<f64> {
-        let path = self.dir.join("history");
-        let text = std::fs::read_to_string(&path).expect("history");
-        let t = sphc::cdat::read_table(&text, &path).expect("history table");
-        let c = t.columns.iter().position(|c| c == name).expect(name);
-        t.data[c].clone()
-    }
-}
-
-fn meta_time(d: &LoadedDump) -> f64 {
-    d.meta
-        .iter()
-        .find_map(|(k, v)| match (k.as_str(), v) {
-            ("time", sphc::cdat::MetaValue::Num(x)) => Some(*x),
-            _ => None,
-        })
-        .expect("time in dump")
-}
-
-fn assert_sane(name: &str, d: &LoadedDump) {
-    let p = &d.particles;
-    for i in 0..p.len() {
-        let ok = p.s.x[i]
-            .iter()
-            .chain(p.s.v[i].iter())
-            .all(|c| c.is_finite())
-            && p.rho[i].is_finite()
-            && p.rho[i] > 0.0
-            && p.s.e[i].is_finite()
-            && p.s.e[i] > 0.0;
-        assert!(ok, "{name}: particle {} not sane", p.pnum[i]);
-    }
-}
 
 /// Mass is a sum of equal products: a few ulps per particle.
 const MASS_REL_TOL: f64 = 1e-12;

@@ -2,26 +2,14 @@
 //! end; separately copy dump k to rs / rs.par and restart; every later dump,
 //! history row and the final status must equal the uninterrupted run's.
 
+mod common;
+
+use common::runs::TempDir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn inputs() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("inputs")
-}
-
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let d = std::env::temp_dir().join(format!("sphc-restart-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 fn sphc(dir: &Path, args: &[&str], threads: &str) -> std::process::Output {

@@ -2,6 +2,9 @@
 //! refused by `sphc r` with one message naming the file at fault and exit
 //! code 1 (never a panic, exit 101), and leaves the data folder as it was.
 
+mod common;
+
+use common::runs::TempDir;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -11,21 +14,6 @@ const K: usize = 5;
 
 fn inputs() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("inputs")
-}
-
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let d = std::env::temp_dir().join(format!("sphc-rsterr-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 fn sphc(args: &[&str]) -> std::process::Output {

@@ -4,6 +4,9 @@
 //! run is whole (atomic temp + rename writes), and its history file is a
 //! prefix, ending at a row, of the uninterrupted run's history.
 
+mod common;
+
+use common::runs::TempDir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -22,21 +25,6 @@ const MAX_REDRAWS: usize = 20;
 
 fn inputs() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("inputs")
-}
-
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let d = std::env::temp_dir().join(format!("sphc-rstkill-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 /// SplitMix64: a tiny deterministic generator for the kill delays.

@@ -4,6 +4,9 @@
 //! rs.par's. Dump times are k·max_time/restart_dumps with the parameters of
 //! the continued run (docs/restart.md).
 
+mod common;
+
+use common::runs::TempDir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -17,21 +20,6 @@ const LATE_MOMENTUM_REL_TOL: f64 = 1e-6;
 
 fn inputs() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("inputs")
-}
-
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let d = std::env::temp_dir().join(format!("sphc-rstpar-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 fn run_ok(args: &[&str], dir: &Path) {

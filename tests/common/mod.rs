@@ -7,6 +7,7 @@
 
 pub mod noh;
 pub mod riemann;
+pub mod runs;
 
 /// Mean absolute error of `values` at `xs` against `exact`, optionally
 /// weighted (e.g. by particle volume m/ρ): Σ w|v − exact(x)| / Σ w.
