@@ -352,6 +352,29 @@ pub fn run_problem_with(
     setup_only: bool,
     debug: bool,
 ) -> Result<(), DriverError> {
+    in_pool(|| run_problem_in_pool(pr, dir, screen, setup_only, debug))
+}
+
+/// Run `f` on a thread of rayon's pool, so that the many short parallel
+/// loops of a step start where they are (a loop started from outside the
+/// pool hands its work over to the pool and waits for it: two thread switches
+/// per loop, which dominated small runs).
+pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    let mut out = None;
+    rayon::scope(|_| out = Some(f()));
+    match out {
+        Some(r) => r,
+        None => unreachable!("rayon::scope runs its body before returning"),
+    }
+}
+
+fn run_problem_in_pool(
+    pr: &Problem,
+    dir: &Path,
+    screen: ScreenMode,
+    setup_only: bool,
+    debug: bool,
+) -> Result<(), DriverError> {
     let mut timers = Timers::new();
     timers.start(T::Setup);
     let (mut p, summary) = crate::setup::make_particles(pr)?;

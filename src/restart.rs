@@ -255,6 +255,10 @@ fn version_warning(d: &LoadedDump, path: &Path) -> Option<String> {
 
 /// `sphc r [i FILE] [PATH]`.
 pub fn restart(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> {
+    crate::driver::in_pool(|| restart_in_pool(inv, screen))
+}
+
+fn restart_in_pool(inv: &Invocation, screen: ScreenMode) -> Result<(), DriverError> {
     let dir: PathBuf = inv.path.clone().unwrap_or_else(|| PathBuf::from("."));
     check_dir(&dir)?;
     let mut timers = Timers::new();
