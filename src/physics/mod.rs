@@ -242,7 +242,8 @@ pub fn density(
     Ok(rho)
 }
 
-/// Evaluate the rates of state `s` at time `t`.
+/// Evaluate the rates of state `s` at time `t`: one phase after another,
+/// each under its timer.
 pub fn evaluate(
     cfg: &PhysicsConfig,
     c: Consts,
@@ -251,26 +252,55 @@ pub fn evaluate(
     scratch: &mut Scratch,
     timers: &mut Timers,
 ) -> Result<Evaluation, PhysicsError> {
-    let n = s.len();
-    let k = &cfg.kernel;
-    let support = k.support();
     if cfg.continuity {
         neighbours(cfg, s, scratch, timers);
     }
     let rho = density(cfg, c, t, s, scratch, timers)?;
-    let (pos, hall, g, nl) = (&scratch.pos, &scratch.h, &scratch.ghosts, &scratch.nl);
-    // source of every particle in the combined arrays
-    let src = |j: usize| if j < n { j } else { g.src[j - n] as usize };
-    let vel = |j: usize| if j < n { s.v[j] } else { g.v[j - n] };
-
-    // --- equation of state ---
     timers.start(T::Eos);
-    let thermo: Vec<_> = (0..n)
+    let mut d = equation_of_state(cfg, c, t, s, rho)?;
+    timers.start(T::Hydro);
+    let balsara = if cfg.balsara {
+        balsara_factors(cfg, c, s, scratch, &d)
+    } else {
+        Vec::new()
+    };
+    let sides = pair_sides(c, s, scratch, &d, &balsara);
+    let acc = force_sums(cfg, s, scratch, &sides);
+    timers.start(T::Compute);
+    let (rates, diag) = assemble(cfg, s, &mut d, &acc);
+    timers.stop();
+    Ok(Evaluation {
+        rates,
+        derived: d,
+        diag,
+    })
+}
+
+/// Index of the real particle behind entry j of the combined arrays.
+#[inline]
+fn source(n: usize, g: &Ghosts, j: usize) -> usize {
+    if j < n {
+        j
+    } else {
+        g.src[j - n] as usize
+    }
+}
+
+/// Pressure, temperature, sound speed, phase and history of every particle
+/// from its region's EOS (run form), checked finite with a positive sound speed.
+fn equation_of_state(
+    cfg: &PhysicsConfig,
+    c: Consts,
+    t: f64,
+    s: &Evolved,
+    rho: Vec<f64>,
+) -> Result<Derived, PhysicsError> {
+    let thermo: Vec<_> = (0..s.len())
         .into_par_iter()
-        .with_min_len(crate::physics::MIN_CHUNK)
+        .with_min_len(MIN_CHUNK)
         .map(|i| cfg.region_eos[c.region[i] as usize].from_rho_e(rho[i], s.e[i], c.hist[i]))
         .collect();
-    let mut d = Derived {
+    let d = Derived {
         rho,
         p: thermo.iter().map(|th| th.p).collect(),
         t: thermo.iter().map(|th| th.t).collect(),
@@ -279,7 +309,7 @@ pub fn evaluate(
         hist: thermo.iter().map(|th| th.hist).collect(),
         ..Default::default()
     };
-    for i in 0..n {
+    for i in 0..s.len() {
         if !(d.p[i].is_finite() && d.cs[i] > 0.0 && d.cs[i].is_finite()) {
             let (what, value) = if d.p[i].is_finite() {
                 ("sound speed", d.cs[i])
@@ -294,39 +324,49 @@ pub fn evaluate(
             });
         }
     }
+    Ok(d)
+}
 
-    // --- Balsara switch (only when asked) ---
-    timers.start(T::Hydro);
-    let balsara: Vec<f64> = if cfg.balsara {
-        balsara_factors(k, nl, pos, hall, s, c.m, &d, &src, &vel)
-    } else {
-        Vec::new()
-    };
-    let bal = |j: usize| if cfg.balsara { balsara[src(j)] } else { 1.0 };
-
-    // --- forces ---
-    let pp = PairParams {
-        av_alpha: cfg.av_alpha,
-        av_beta: cfg.av_beta,
-        alt_pressure: cfg.alt_pressure,
-    };
-    // what each particle, real or ghost, brings to its pairs: built once
-    let sides: Vec<Side> = (0..pos.len())
+/// What each particle, real or ghost, brings to its pairs (built once per
+/// evaluation; a ghost brings its source's values and its own velocity).
+fn pair_sides(
+    c: Consts,
+    s: &Evolved,
+    scratch: &Scratch,
+    d: &Derived,
+    balsara: &[f64],
+) -> Vec<Side> {
+    let (n, g) = (s.len(), &scratch.ghosts);
+    (0..scratch.pos.len())
         .map(|j| {
-            let q = src(j);
+            let q = source(n, g, j);
             Side {
                 m: c.m[q],
                 rho: d.rho[q],
                 p: d.p[q],
                 cs: d.cs[q],
-                v: vel(j),
-                balsara: bal(j),
+                v: if j < n { s.v[j] } else { g.v[j - n] },
+                balsara: if balsara.is_empty() { 1.0 } else { balsara[q] },
             }
         })
-        .collect();
-    let acc: Vec<Acc> = (0..n)
+        .collect()
+}
+
+/// The pair sums of every real particle (eqs 3, 4 or 5, 7), gathered over
+/// its neighbour list in index order.
+fn force_sums(cfg: &PhysicsConfig, s: &Evolved, scratch: &Scratch, sides: &[Side]) -> Vec<Acc> {
+    let k = &cfg.kernel;
+    let support = k.support();
+    let (pos, hall, g, nl) = (&scratch.pos, &scratch.h, &scratch.ghosts, &scratch.nl);
+    let n = s.len();
+    let pp = PairParams {
+        av_alpha: cfg.av_alpha,
+        av_beta: cfg.av_beta,
+        alt_pressure: cfg.alt_pressure,
+    };
+    (0..n)
         .into_par_iter()
-        .with_min_len(crate::physics::MIN_CHUNK)
+        .with_min_len(MIN_CHUNK)
         .map(|i| {
             let a = sides[i];
             let (xi, hi) = (pos[i], s.h[i]);
@@ -359,15 +399,17 @@ pub fn evaluate(
                 }
                 if tm.visc > out.visc {
                     out.visc = tm.visc;
-                    out.visc_j = src(j) as u32;
+                    out.visc_j = source(n, g, j) as u32;
                 }
             }
             out
         })
-        .collect();
+        .collect()
+}
 
-    // --- assemble rates and step limits ---
-    timers.start(T::Compute);
+/// Rates, the derived diagnostics and the step limits from the pair sums.
+fn assemble(cfg: &PhysicsConfig, s: &Evolved, d: &mut Derived, acc: &[Acc]) -> (Rates, StageDiag) {
+    let n = s.len();
     let dim = cfg.dim as f64;
     let mut rates = Rates::zeros(n, cfg.continuity);
     let mut diag = StageDiag {
@@ -410,32 +452,25 @@ pub fn evaluate(
             diag.visc_pair = (i, o.visc_j as usize);
         }
     }
-    timers.stop();
-    Ok(Evaluation {
-        rates,
-        derived: d,
-        diag,
-    })
+    (rates, diag)
 }
 
 /// Balsara's switch f_i = |∇·v| / (|∇·v| + |∇×v| + 1e-4 c/h) from SPH
-/// estimates of the divergence and curl.
-#[allow(clippy::too_many_arguments)]
-fn balsara_factors<K: Kernel>(
-    k: &K,
-    nl: &NeighbourList,
-    pos: &[Vec3],
-    hall: &[f64],
+/// estimates of the divergence and curl (an extra pass, only when asked).
+fn balsara_factors(
+    cfg: &PhysicsConfig,
+    c: Consts,
     s: &Evolved,
-    m: &[f64],
+    scratch: &Scratch,
     d: &Derived,
-    src: &(dyn Fn(usize) -> usize + Sync),
-    vel: &(dyn Fn(usize) -> Vec3 + Sync),
 ) -> Vec<f64> {
+    let k = &cfg.kernel;
     let support = k.support();
-    (0..s.len())
+    let (pos, hall, g, nl) = (&scratch.pos, &scratch.h, &scratch.ghosts, &scratch.nl);
+    let n = s.len();
+    (0..n)
         .into_par_iter()
-        .with_min_len(crate::physics::MIN_CHUNK)
+        .with_min_len(MIN_CHUNK)
         .map(|i| {
             let mut div = 0.0;
             let mut curl = Vec3::zeros();
@@ -450,8 +485,9 @@ fn balsara_factors<K: Kernel>(
                     continue;
                 }
                 let grad = dx * (k.dw(r, 0.5 * (s.h[i] + hall[j])) / r);
-                let vji = vel(j) - s.v[i];
-                let mj = m[src(j)];
+                let vj = if j < n { s.v[j] } else { g.v[j - n] };
+                let vji = vj - s.v[i];
+                let mj = c.m[source(n, g, j)];
                 div += mj * vji.dot(&grad);
                 curl += mj * vji.cross(&grad);
             }
