@@ -195,22 +195,8 @@ impl Output {
         let _ = spec;
     }
 
-    /// Columns of the history file.
-    fn history_columns(spec: &RunSpec) -> Vec<String> {
-        let mut c: Vec<String> = [
-            "time", "step", "dt", "KE", "TE", "E", "V", "OM", "TM", "Echeck", "px", "py", "pz",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        for r in 1..=spec.region_names.len() {
-            c.push(format!("ke_{r}"));
-            c.push(format!("te_{r}"));
-        }
-        c
-    }
-
-    /// Append one history entry (writing the header first).
+    /// Append one history entry (writing the header first). The columns are
+    /// [`HISTORY_FIELDS`], then ke_r and te_r for each region r.
     pub fn history(
         &mut self,
         spec: &RunSpec,
@@ -221,19 +207,17 @@ impl Output {
             return Ok(());
         }
         let path = self.path("history");
-        let cols = Self::history_columns(spec);
+        let mut cols: Vec<String> = HISTORY_FIELDS.iter().map(|f| f.0.to_string()).collect();
+        for r in 1..=spec.region_names.len() {
+            cols.push(format!("ke_{r}"));
+            cols.push(format!("te_{r}"));
+        }
         if !self.history_started {
-            let mut units: Vec<String> = [
-                "s", "-", "s", "erg", "erg", "erg", "cm/s", "rad/s", "g", "%", "g*cm/s", "g*cm/s",
-                "g*cm/s",
-            ]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-            for _ in &spec.region_names {
-                units.push("erg".into());
-                units.push("erg".into());
-            }
+            let mut units: Vec<String> = HISTORY_FIELDS.iter().map(|f| f.1.to_string()).collect();
+            units.extend(std::iter::repeat_n(
+                "erg".to_string(),
+                2 * spec.region_names.len(),
+            ));
             let mut meta = vec![
                 ("code".to_string(), MetaValue::Str("sphc".into())),
                 (
@@ -251,21 +235,7 @@ impl Output {
             fsutil::write_atomic(&path, |w| cdat::write_header(w, &meta, &cols, &units, None))?;
             self.history_started = true;
         }
-        let mut row = vec![
-            st.time,
-            st.step as f64,
-            st.stepper.dt,
-            t.ke,
-            t.te,
-            t.total(),
-            t.v_com,
-            t.omega,
-            t.mass,
-            echeck(st, t),
-            t.momentum.x,
-            t.momentum.y,
-            t.momentum.z,
-        ];
+        let mut row: Vec<f64> = HISTORY_FIELDS.iter().map(|f| (f.2)(st, t)).collect();
         for (ke, te) in &t.regions {
             row.push(*ke);
             row.push(*te);
@@ -478,6 +448,27 @@ impl Output {
         Ok(())
     }
 }
+
+/// The history columns: name, unit, value (the per-region ke_r, te_r follow).
+type HistoryField = (&'static str, &'static str, fn(&RunState, &Totals) -> f64);
+pub const HISTORY_FIELDS: &[HistoryField] = &[
+    ("time", "s", |st, _| st.time),
+    ("step", "-", |st, _| st.step as f64),
+    ("dt", "s", |st, _| st.stepper.dt),
+    ("KE", "erg", |_, t| t.ke),
+    ("TE", "erg", |_, t| t.te),
+    ("E", "erg", |_, t| t.total()),
+    ("V", "cm/s", |_, t| t.v_com),
+    ("OM", "rad/s", |_, t| t.omega),
+    ("TM", "g", |_, t| t.mass),
+    ("Echeck", "%", echeck),
+    ("px", "g*cm/s", |_, t| t.momentum.x),
+    ("py", "g*cm/s", |_, t| t.momentum.y),
+    ("pz", "g*cm/s", |_, t| t.momentum.z),
+    ("error", "-", |st, _| st.last_error),
+    ("cou_mult", "-", |st, _| st.last_cou_mult),
+    ("retries", "-", |st, _| st.stepper.retries as f64),
+];
 
 /// Echeck: (E − E0)/|E0| in percent.
 pub fn echeck(st: &RunState, t: &Totals) -> f64 {
