@@ -30,6 +30,8 @@ pub enum SetupError {
     NoResolution,
     #[error("the setup makes {made} particles, more than nparticles = {capacity}; raise nparticles or set dx")]
     Capacity { made: usize, capacity: usize },
+    #[error("the deck builds no particles: give a region some geometry (begin_region NAME, then do_block, do_sphere, ...)")]
+    NoParticles,
     #[error("{span}: this build makes no particles (spacing {spacing} is too coarse or symmetry removes it)")]
     Empty { span: Span, spacing: f64 },
 }
@@ -409,7 +411,7 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
         h_max = h_max.max(h);
     }
     if parts.is_empty() {
-        h_min = 0.0;
+        return Err(SetupError::NoParticles);
     }
     let summary = SetupSummary {
         total_mass: parts.total_mass(),

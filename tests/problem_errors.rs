@@ -211,3 +211,35 @@ fn setup_capacity_and_resolution_errors() {
         Err(sphc::setup::SetupError::NoResolution)
     ));
 }
+
+#[test]
+fn misspelt_parameter_with_equals_is_not_silently_a_variable() {
+    // set, never read, and spelt like a parameter: an error naming the parameter
+    assert_msg(
+        "dimension = 1\nmax_tim = 1e-6\n",
+        "t.inp:2:1",
+        &["max_tim", "never used", "max_time"],
+    );
+    assert_msg("dimenson = 2\n", "t.inp:1:1", &["dimension"]);
+    // the case of a parameter's name does not hide it
+    assert_msg("Max_steps = 5\n", "t.inp:1:1", &["max_steps"]);
+}
+
+#[test]
+fn variables_that_are_used_or_constant_are_fine_whatever_their_name() {
+    // used in an expression: a real variable, even if spelt like a parameter
+    let d = format!("dimension = 1\nmax_tim = 2e-6\nmax_time = max_tim\ndx = 0.01\n{REGION}begin_region gas\n do_block 1\n");
+    let pr = load_str(&d, "t.inp", None).unwrap();
+    assert_eq!(pr.params.max_time, 2e-6);
+    // constants (units.inp defines dozens never used) are a library, never flagged
+    let d = "constant\nseeds = 3\nconstant false\ndimension = 1\n";
+    assert!(sphc::script::parse_str(d, "t.inp", None, None, &sphc::params::Vocab).is_ok());
+}
+
+#[test]
+fn a_deck_that_builds_nothing_is_an_error_not_an_empty_dump() {
+    let d = format!("dimension = 1\ndx = 0.01\n{REGION}");
+    let pr = load_str(&d, "t.inp", None).unwrap();
+    let e = sphc::setup::make_particles(&pr).unwrap_err();
+    assert!(e.to_string().contains("no particles"), "{e}");
+}

@@ -36,6 +36,12 @@ pub enum ScriptErrorKind {
         /// Set when the name is known in another context ("put it inside set_region").
         hint: Option<String>,
     },
+    /// A user variable never read whose name is that of a parameter, or close to one.
+    #[error("'{name}' is set here but never used, and is not a parameter: did you mean {}? (a user variable of that name would be ignored; write the parameter's name, or use the variable)", suggestions.iter().map(|s| format!("'{s}'")).collect::<Vec<_>>().join(" or "))]
+    UnusedLookalike {
+        name: String,
+        suggestions: Vec<String>,
+    },
     /// A malformed or non-finite expression, or a value of the wrong sort.
     #[error("{msg}")]
     BadExpression { msg: String },

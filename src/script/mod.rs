@@ -96,6 +96,7 @@ fn run(
 ) -> Result<Parsed, ScriptError> {
     let mut p = parser::Parser::new(vocab, inputs_dir);
     p.source(bytes, name, canonical, base_dir)?;
+    p.check_unused()?;
     let (items, variables) = p.finish();
     Ok(Parsed {
         deck: Deck { items },

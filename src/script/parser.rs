@@ -23,6 +23,10 @@ struct VarInfo {
     value: f64,
     /// Where the variable was made read-only, if it was.
     constant_at: Option<Span>,
+    /// Where it was last assigned.
+    set_at: Span,
+    /// Read by an expression since that assignment.
+    used: std::cell::Cell<bool>,
 }
 
 struct OpenBlock {
@@ -58,6 +62,36 @@ impl<'v> Parser<'v> {
             items: Vec::new(),
             stack: Vec::new(),
         }
+    }
+
+    /// A variable that is set, never read, not a constant, and spelt like a
+    /// top-level parameter is almost surely a misspelt parameter (`max_tim =
+    /// 5`), whose value would otherwise be silently ignored: an error.
+    pub(crate) fn check_unused(&self) -> Result<(), ScriptError> {
+        let known = self.vocab.names(Context::TopLevel);
+        for (name, v) in &self.vars {
+            if v.used.get() || v.constant_at.is_some() {
+                continue;
+            }
+            let limit = if name.chars().count() >= 6 { 2 } else { 1 };
+            let lower = name.to_lowercase();
+            let close: Vec<String> = known
+                .iter()
+                .filter(|k| **k == lower || osa_distance(name, k, limit).is_some())
+                .take(MAX_SUGGESTIONS)
+                .map(|k| k.to_string())
+                .collect();
+            if !close.is_empty() {
+                return Err(ScriptError::new(
+                    v.set_at.clone(),
+                    ScriptErrorKind::UnusedLookalike {
+                        name: name.clone(),
+                        suggestions: close,
+                    },
+                ));
+            }
+        }
+        Ok(())
     }
 
     pub(crate) fn finish(self) -> (Vec<Item>, BTreeMap<String, f64>) {
@@ -224,7 +258,12 @@ impl<'v> Parser<'v> {
         toks: &[Token],
         start: usize,
     ) -> Result<Vec<super::ast::Arg>, ScriptError> {
-        let lookup = |n: &str| self.vars.get(n).map(|v| v.value);
+        let lookup = |n: &str| {
+            self.vars.get(n).map(|v| {
+                v.used.set(true);
+                v.value
+            })
+        };
         ExprParser::new(line, toks, start, &lookup)
             .value_list()
             .map_err(|mut e| {
@@ -325,7 +364,15 @@ impl<'v> Parser<'v> {
             ));
         }
         let constant_at = self.constant_mode.then(|| span.clone());
-        self.vars.insert(name, VarInfo { value, constant_at });
+        self.vars.insert(
+            name,
+            VarInfo {
+                value,
+                constant_at,
+                set_at: span,
+                used: std::cell::Cell::new(false),
+            },
+        );
         Ok(())
     }
 
