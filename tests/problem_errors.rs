@@ -243,3 +243,12 @@ fn a_deck_that_builds_nothing_is_an_error_not_an_empty_dump() {
     let e = sphc::setup::make_particles(&pr).unwrap_err();
     assert!(e.to_string().contains("no particles"), "{e}");
 }
+
+#[test]
+fn a_region_parameter_set_at_top_level_is_reported() {
+    assert_msg(
+        "dimension = 1\ngamma = 5/3\n",
+        "t.inp:2:1",
+        &["gamma", "never used"],
+    );
+}

@@ -50,10 +50,18 @@ fn unknown_command_suggests_close_names() {
 
 #[test]
 fn names_of_other_contexts_say_where_they_belong() {
-    // With '=' at top level an unknown name is a user variable, even a region parameter's name.
-    let p = parse_str_full("gamma = 5/3\n", "e.inp", None, None, &TestVocab).unwrap();
+    // With '=' at top level an unknown name is a user variable, even a region
+    // parameter's name; once used it is a real variable...
+    let p = parse_str_full("gamma = 5/3\ng2 = gamma\n", "e.inp", None, None, &TestVocab).unwrap();
     assert_eq!(p.variables.get("gamma"), Some(&(5.0 / 3.0)));
     assert!(p.deck.items.is_empty());
+    // ...but never used it is a parameter in the wrong place
+    let e = err("gamma = 5/3\n");
+    check(
+        &e,
+        "e.inp:1:1",
+        &["'gamma' is set here but never used", "'gamma'"],
+    );
     let e = err("gamma 5\n");
     check(
         &e,

@@ -37,7 +37,7 @@ pub enum ScriptErrorKind {
         hint: Option<String>,
     },
     /// A user variable never read whose name is that of a parameter, or close to one.
-    #[error("'{name}' is set here but never used, and is not a parameter: did you mean {}? (a user variable of that name would be ignored; write the parameter's name, or use the variable)", suggestions.iter().map(|s| format!("'{s}'")).collect::<Vec<_>>().join(" or "))]
+    #[error("'{name}' is set here but never used, and is not a parameter here: did you mean {}? (a user variable of that name would be ignored: write the parameter's name, in its block if it is a region or material parameter, or use the variable)", suggestions.iter().map(|s| format!("'{s}'")).collect::<Vec<_>>().join(" or "))]
     UnusedLookalike {
         name: String,
         suggestions: Vec<String>,

@@ -68,12 +68,22 @@ impl<'v> Parser<'v> {
     /// top-level parameter is almost surely a misspelt parameter (`max_tim =
     /// 5`), whose value would otherwise be silently ignored: an error.
     pub(crate) fn check_unused(&self) -> Result<(), ScriptError> {
-        let known = self.vocab.names(Context::TopLevel);
+        // parameters of every block: a region parameter set at top level
+        // (`gamma = 5/3` outside set_region) is just as lost
+        let mut known = self.vocab.names(Context::TopLevel);
+        known.extend(self.vocab.names(Context::Region));
+        known.extend(self.vocab.names(Context::Material));
         for (name, v) in &self.vars {
             if v.used.get() || v.constant_at.is_some() {
                 continue;
             }
-            let limit = if name.chars().count() >= 6 { 2 } else { 1 };
+            // short names only when spelt exactly so (up to case): `e`, `x`,
+            // `dt` are common variables a single edit from some parameter
+            let limit = match name.chars().count() {
+                0..=3 => 0,
+                4..=5 => 1,
+                _ => 2,
+            };
             let lower = name.to_lowercase();
             let close: Vec<String> = known
                 .iter()
