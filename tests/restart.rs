@@ -33,10 +33,12 @@ fn read(p: &Path) -> Vec<u8> {
 
 /// Run `deck` uninterrupted, then restart from each dump in `ks` and compare.
 fn check_restarts(deck: &Path, n_dumps: usize, ks: &[usize], threads: &str) {
-    let full = TempDir::new(&format!("full-{threads}"));
+    // tests run in parallel: name the folders by deck and thread count
+    let stem = deck.file_stem().unwrap().to_string_lossy().to_string();
+    let full = TempDir::new(&format!("{stem}-full-{threads}"));
     sphc(&full.0, &["-q", "i", deck.to_str().unwrap()], threads);
     for &k in ks {
-        let d = TempDir::new(&format!("k{k}-{threads}"));
+        let d = TempDir::new(&format!("{stem}-k{k}-{threads}"));
         // what a user has after a run killed just after dump k
         for j in 0..=k {
             for ext in ["", ".par"] {
@@ -80,4 +82,56 @@ fn shock_tube_restarts_bit_for_bit_on_two_threads() {
 #[test]
 fn sod2d_restarts_bit_for_bit_on_two_threads() {
     check_restarts(&inputs().join("sod2d.inp"), 3, &[0, 1, 2], "2");
+}
+
+/// rs.nbr (the bonds of a strength run, §2.5) is read and checked against rs
+/// when present; with no strength model it is reported and not used, so the
+/// run still continues bit for bit. A bond to a particle that rs does not
+/// have is an error naming rs.nbr.
+#[test]
+fn rs_nbr_is_read_and_checked() {
+    use sphc::bonds::Bonds;
+    let deck = inputs().join("shock.inp");
+    let full = TempDir::new("nbr-full");
+    sphc(&full.0, &["-q", "i", deck.to_str().unwrap()], "2");
+    let d = TempDir::new("nbr");
+    for name in ["s.00", "s.00.par", "history"] {
+        std::fs::copy(full.0.join(name), d.0.join(name)).unwrap();
+    }
+    for j in 1..=7 {
+        for ext in ["", ".par"] {
+            let name = format!("s.{j:02}{ext}");
+            std::fs::copy(full.0.join(&name), d.0.join(&name)).unwrap();
+        }
+    }
+    std::fs::copy(full.0.join("s.07"), d.0.join("rs")).unwrap();
+    std::fs::copy(full.0.join("s.07.par"), d.0.join("rs.par")).unwrap();
+    let good = Bonds {
+        i: vec![1, 2],
+        j: vec![2, 3],
+        state: vec![("r0".into(), "cm".into(), vec![0.002, 0.002])],
+    };
+    good.write(&d.0.join("rs.nbr"), vec![]).unwrap();
+    let o = sphc(&d.0, &["-q", "r", "i", deck.to_str().unwrap()], "2");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 bonds read"));
+    assert!(
+        read(&full.0.join("s.15")) == read(&d.0.join("s.15")),
+        "continued bit for bit"
+    );
+    let bad = Bonds {
+        i: vec![1],
+        j: vec![501],
+        state: vec![],
+    };
+    bad.write(&d.0.join("rs.nbr"), vec![]).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_sphc"))
+        .args(["-q", "r", "i", deck.to_str().unwrap()])
+        .arg(&d.0)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("rs.nbr") && err.contains("501"),
+        "{err}"
+    );
 }
