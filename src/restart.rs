@@ -153,7 +153,8 @@ fn check_matches(rs: &LoadedDump, s00: &LoadedDump, rs_path: &Path) -> Result<()
     Ok(())
 }
 
-/// The restart's problem: rs.par, with the overridable parameters the input file sets.
+/// The restart's problem: rs.par, with the overridable parameters the input
+/// file sets (`sphc r i FILE`; for `sphc r` the module run's input.inp).
 fn problem(dir: &Path, input: Option<&Path>) -> Result<Problem, DriverError> {
     let inputs = inputs_dir();
     let par = dir.join("rs.par");
@@ -161,8 +162,17 @@ fn problem(dir: &Path, input: Option<&Path>) -> Result<Problem, DriverError> {
         return Err(err(&par, "missing: copy the parameter file of the dump to restart from (s.NN.par) to rs.par (docs/restart.md)"));
     }
     let mut pr = crate::problem::load(&par, inputs.as_deref())?;
-    if let Some(input) = input {
-        let deck = crate::problem::load(input, inputs.as_deref())?;
+    // the input file: `i FILE`, or for a module run the data folder's input.inp
+    let module_input = dir.join("input.inp");
+    let deck = match input {
+        Some(input) => Some(crate::problem::load(input, inputs.as_deref())?),
+        None if module_input.is_file() => Some(crate::modules::load_module_run(
+            &module_input,
+            inputs.as_deref(),
+        )?),
+        None => None,
+    };
+    if let Some(deck) = deck {
         for name in OVERRIDABLE {
             if deck.spans.contains_key(name) {
                 match name {

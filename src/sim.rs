@@ -231,7 +231,10 @@ impl System for Rhs<'_> {
                 let c = self.cs[i];
                 let mut err = (dt * dx.norm() / h)
                     .max(dt * dv.norm() / (y.v[i].norm() + c))
-                    .max((dt * de).abs() / (y.e[i].abs() + 0.5 * y.v[i].norm_squared() + 1e-2 * c * c))
+                    .max(
+                        (dt * de).abs()
+                            / (y.e[i].abs() + 0.5 * y.v[i].norm_squared() + 1e-2 * c * c),
+                    )
                     .max((dt * dh).abs() / h);
                 if with_rho {
                     err = err.max((dt * dr).abs() / y.rho[i]);

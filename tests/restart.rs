@@ -135,3 +135,18 @@ fn rs_nbr_is_read_and_checked() {
         "{err}"
     );
 }
+
+/// `sphc r` for a module run (§2.5 step 3): max_time in the data folder's
+/// input.inp overrides rs.par, so raising it there extends the run.
+#[test]
+fn module_run_restart_takes_max_time_from_input_inp() {
+    let d = TempDir::new("module");
+    std::fs::write(d.0.join("input.inp"), "shock_mod\nmax_time = 1.e-7\n").unwrap();
+    sphc(&d.0, &["-q", "b"], "2");
+    std::fs::copy(d.0.join("s.15"), d.0.join("rs")).unwrap();
+    std::fs::copy(d.0.join("s.15.par"), d.0.join("rs.par")).unwrap();
+    std::fs::write(d.0.join("input.inp"), "shock_mod\nmax_time = 2.e-7\n").unwrap();
+    sphc(&d.0, &["-q", "r"], "2");
+    let status = String::from_utf8(read(&d.0.join("status_final.txt"))).unwrap();
+    assert!(status.contains("time = 2e-7"), "{status}");
+}
