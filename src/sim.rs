@@ -440,7 +440,7 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
         p.s.e[i] = th.e;
     }
     for _ in 0..spec.smooth_vars {
-        smooth_energy(spec, p, &mut scratch, timers)?;
+        smooth_energy(spec, p);
     }
     // the derived fields of the initial state, as the run will compute them
     let ev = evaluate(cfg, consts(p), 0.0, &p.s, &mut scratch, timers)?;
@@ -449,14 +449,11 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
     Ok(())
 }
 
-/// One kernel-weighted smoothing pass of the specific energy over each
-/// particle's neighbours of the same region (smooth_vars, §4.1).
-fn smooth_energy(
-    spec: &RunSpec,
-    p: &mut Particles,
-    _scratch: &mut Scratch,
-    _timers: &mut Timers,
-) -> Result<(), RunError> {
+/// One kernel-weighted (SPH) smoothing pass of the initial specific energy
+/// over each particle's neighbours, across region boundaries: it spreads an
+/// initial jump of temperature over about 2h, as the sum of masses already
+/// spreads a jump of density (smooth_vars, §4.1).
+fn smooth_energy(spec: &RunSpec, p: &mut Particles) {
     use crate::kernel::Kernel;
     use crate::tree::{neighbour_lists, Tree};
     let cfg = &spec.physics;
@@ -467,23 +464,20 @@ fn smooth_energy(
         .into_par_iter()
         .with_min_len(crate::physics::MIN_CHUNK)
         .map(|i| {
-            let mut num = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]) * p.s.e[i];
+            // e_i + Σ w (e_j − e_i) / Σ w: exactly e_i where the field is uniform
+            let mut num = 0.0;
             let mut den = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]);
             for &j in nl.of(i) {
                 let j = j as usize;
-                if p.region[j] != p.region[i] {
-                    continue;
-                }
                 let w = k.w((p.s.x[i] - p.s.x[j]).norm(), 0.5 * (p.s.h[i] + p.s.h[j])) * p.m[j]
                     / p.rho[j];
-                num += w * p.s.e[j];
+                num += w * (p.s.e[j] - p.s.e[i]);
                 den += w;
             }
-            num / den
+            p.s.e[i] + num / den
         })
         .collect();
     p.s.e = new;
-    Ok(())
 }
 
 /// Output times k·max_time/n for k = 1..n.

@@ -148,3 +148,48 @@ fn print_eos_table_lists_every_material_as_csv() {
     assert_eq!(names[23], "ti");
     assert_eq!(names[24], "kapton");
 }
+
+/// `smooth_vars` (§4.1) spreads an initial temperature jump over the kernel:
+/// without it the specific energy takes the two region values exactly; with
+/// one pass the particles beside the interface take values strictly between,
+/// and particles more than two kernel supports away keep theirs exactly.
+#[test]
+fn smooth_vars_spreads_an_initial_temperature_jump() {
+    let deck = |passes: u32| {
+        format!(
+            "dimension = 1\nnparticles = 100\nmax_time = 1e-9\nrestart_dumps = 1\nhist_dumps = 0\nsmooth_vars = {passes}\n\
+             set_region cold\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\n temp = 300\nend_region\n\
+             set_region hot\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\n temp = 600\nend_region\n\
+             begin_region cold\n do_block 0.5\n origin -0.5\nbegin_region hot\n do_block 0.5\n origin 0\n"
+        )
+    };
+    let e_of = |passes: u32| {
+        let pr = sphc::problem::load_str(&deck(passes), "smooth.inp", None).unwrap();
+        let dir = scratch(&format!("smooth{passes}"));
+        sphc::driver::run_problem(&pr, &dir, ScreenMode::Quiet, true).unwrap();
+        let d = sphc::dump::read_dump(&dir.join("s.00")).unwrap().particles;
+        std::fs::remove_dir_all(&dir).ok();
+        (d.s.x.iter().map(|x| x.x).collect::<Vec<_>>(), d.s.e.clone())
+    };
+    let (x, e0) = e_of(0);
+    let (_, e1) = e_of(1);
+    let (lo, hi) = (e0[0], e0[e0.len() - 1]);
+    assert!((hi / lo - 2.0).abs() < ROUNDOFF, "e ∝ T: {lo} {hi}");
+    assert!(
+        e0.iter().all(|&e| e == lo || e == hi),
+        "no smoothing: two values only"
+    );
+    let spacing = x[1] - x[0];
+    let mut between = 0;
+    for i in 0..x.len() {
+        if x[i].abs() > 4.0 * spacing {
+            assert_eq!(e1[i], e0[i], "particle at {} is beyond the kernel", x[i]);
+        } else if e1[i] > lo * (1.0 + ROUNDOFF) && e1[i] < hi * (1.0 - ROUNDOFF) {
+            between += 1;
+        }
+    }
+    assert!(
+        between >= 2,
+        "the interface particles take intermediate energies ({between})"
+    );
+}
