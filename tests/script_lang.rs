@@ -41,7 +41,7 @@ fn nums(xs: &[f64]) -> Vec<Value> {
 fn numbers_in_every_manual_form() {
     let p = parse(
         "a = 5/3\nb = 2^3^2\nc = -2^2\nd = .5\ne = 1.e-3\nf = 5.e3\ng = 1e10\nh = 1.E+5\n\
-         i = 1.\nj = 2^-1\nk = (1+2)*3\nl = 1 - 2\nm = 1 -2\nn = +4 - -3\no = 2*pi\np = 8/2/2\nq = 2-3-4\n",
+         i = 1.\nj = 2^-1\nk = (1+2)*3\nl = 1 - 2\nm = 1-2\nn = +4 - -3\no = 2*pi\np = 8/2/2\nq = 2-3-4\n",
     );
     assert_eq!(var(&p, "a"), 5.0 / 3.0);
     assert_eq!(var(&p, "b"), 512.0);
@@ -56,6 +56,12 @@ fn numbers_in_every_manual_form() {
     assert_eq!(var(&p, "k"), 9.0);
     assert_eq!(var(&p, "l"), -1.0);
     assert_eq!(var(&p, "m"), -1.0);
+    // a sign spaced before and tight after starts a second value: one variable can't take two
+    let e = parse_str_full("m = 1 -2\n", "t.inp", None, None, &TestVocab).unwrap_err();
+    assert!(
+        e.to_string().contains("t.inp:1:7") && e.to_string().contains("one value"),
+        "{e}"
+    );
     assert_eq!(var(&p, "n"), 7.0);
     assert_eq!(var(&p, "o"), 2.0 * std::f64::consts::PI);
     assert_eq!(var(&p, "p"), 2.0, "/ is left-associative");
@@ -64,9 +70,25 @@ fn numbers_in_every_manual_form() {
 }
 
 #[test]
+fn a_sign_after_a_space_starts_a_new_value() {
+    let p =
+        parse("velocity 0 0 -6e5\nvelocity 1 -2\nvelocity 1-2 0\nvelocity (1 -2)\nvelocity 2 +3\n");
+    let s = stmts(&p.deck);
+    assert_eq!(values(s[0]), nums(&[0.0, 0.0, -6e5]));
+    assert_eq!(values(s[1]), nums(&[1.0, -2.0]));
+    assert_eq!(values(s[2]), nums(&[-1.0, 0.0]));
+    assert_eq!(
+        values(s[3]),
+        nums(&[-1.0]),
+        "inside parentheses a sign continues"
+    );
+    assert_eq!(values(s[4]), nums(&[2.0, 3.0]));
+}
+
+#[test]
 fn statement_forms_and_value_lists() {
     let p = parse(
-        "dimension = 2\nvelocity 1, -2, 0\nvelocity 1 (-2) 0\nvelocity 1 -2\nvelocity 1. 5.\n\
+        "dimension = 2\nvelocity 1, -2, 0\nvelocity 1 (-2) 0\nvelocity 1 - 2\nvelocity 1. 5.\n\
          eos_test\nh_vary false\nh_vary = on\nerror_control yes\ndebug off\ndebug no;\n\
          symmetry x\nproblem_title \"EOS-TEST\"\nrun_title \u{201C}al/pg\u{201D}\nmax_time = 50.*1.e-6 ;\n",
     );
@@ -77,7 +99,7 @@ fn statement_forms_and_value_lists() {
     assert!(!s[1].assign);
     assert_eq!(values(s[1]), nums(&[1.0, -2.0, 0.0]));
     assert_eq!(values(s[2]), nums(&[1.0, -2.0, 0.0]));
-    assert_eq!(values(s[3]), nums(&[-1.0]), "`1 -2` is one value");
+    assert_eq!(values(s[3]), nums(&[-1.0]), "`1 - 2` is one value");
     assert_eq!(values(s[4]), nums(&[1.0, 5.0]));
     assert!(s[5].args.is_empty(), "bare flag");
     assert_eq!(values(s[6]), vec![Value::Bool(false)]);

@@ -112,6 +112,7 @@ impl<'l, 'a, 'v> ExprParser<'l, 'a, 'v> {
                         ));
                     }
                 }
+                Some(Tok::Plus | Tok::Minus) if self.sign_starts_value() => {}
                 Some(t) if t.is_binary_op() => {
                     // Only reached after a string or boolean: no arithmetic on those.
                     let span = self.span_here();
@@ -147,7 +148,8 @@ impl<'l, 'a, 'v> ExprParser<'l, 'a, 'v> {
     /// One value: a string, a boolean, a bare identifier, or an expression.
     pub fn value(&mut self) -> Result<Arg, ScriptError> {
         let span = self.span_here();
-        let next_is_op = self.peek_at(1).is_some_and(Tok::is_binary_op);
+        let next_is_op = self.peek_at(1).is_some_and(Tok::is_binary_op)
+            && !self.sign_at_starts_value(self.pos + 1);
         let value = match self.peek() {
             Some(Tok::Str(s)) => {
                 self.pos += 1;
@@ -166,9 +168,36 @@ impl<'l, 'a, 'v> ExprParser<'l, 'a, 'v> {
         Ok(Arg { value, span })
     }
 
+    /// A sign with a space before it and none after (`0 0 -6e5`) starts a
+    /// new value of a list rather than continuing the sum: physicists write
+    /// vectors that way. `1 - 2` and `1-2` stay one value; inside
+    /// parentheses a sign always continues.
+    fn sign_starts_value(&self) -> bool {
+        self.sign_at_starts_value(self.pos)
+    }
+
+    fn sign_at_starts_value(&self, k: usize) -> bool {
+        if !matches!(
+            self.toks.get(k).map(|t| &t.tok),
+            Some(Tok::Plus | Tok::Minus)
+        ) {
+            return false;
+        }
+        if self.depth > 0 || k == 0 || k + 1 >= self.toks.len() {
+            return false;
+        }
+        let (prev, op, next) = (&self.toks[k - 1], &self.toks[k], &self.toks[k + 1]);
+        let spaced_before = (op.col as usize).saturating_sub(1) > prev.end;
+        let tight_after = (next.col as usize).saturating_sub(1) == op.end;
+        spaced_before && tight_after
+    }
+
     fn sum(&mut self) -> Result<f64, ScriptError> {
         let mut acc = self.product()?;
         while let Some(op @ (Tok::Plus | Tok::Minus)) = self.peek() {
+            if self.sign_starts_value() {
+                break;
+            }
             let span = self.span_here();
             self.pos += 1;
             let rhs = self.product()?;
