@@ -30,6 +30,12 @@ pub enum SetupError {
     NoResolution,
     #[error("the setup makes {made} particles, more than nparticles = {capacity}; raise nparticles or set dx")]
     Capacity { made: usize, capacity: usize },
+    #[error("{span}: at spacing {spacing:e} cm the setup would make about {estimate:.3e} particles, more than the {MAX_PARTICLES} one run can hold: is dx (or spacing, part_mult, n) what you meant?")]
+    TooMany {
+        span: Span,
+        estimate: f64,
+        spacing: f64,
+    },
     #[error("the deck builds no particles: give a region some geometry (begin_region NAME, then do_block, do_sphere, ...)")]
     NoParticles,
     #[error("{span}: this build makes no particles (spacing {spacing} is too coarse or symmetry removes it)")]
@@ -226,6 +232,23 @@ impl Geom {
     }
 }
 
+/// The most particles one run can hold: neighbour lists index particles
+/// with u32, and 2^31 particles need on the order of a terabyte.
+pub const MAX_PARTICLES: usize = (1 << 31) - 1;
+
+/// The number of lattice points a build's lattices hold (before the shape
+/// filter), as f64 so that an absurd spacing cannot overflow.
+fn lattice_points(g: &Geom, dim: usize, s: f64) -> f64 {
+    let cells = |a: f64, b: f64| ((b - a) / s).round().max(1.0);
+    let across = |r: f64| 2.0 * (r / s).ceil();
+    match *g {
+        Geom::Box { lo, hi } => (0..dim).map(|i| cells(lo[i], hi[i])).product(),
+        Geom::Ball { c, r_in, r_out } if dim == 1 => 2.0 * cells(c.x + r_in, c.x + r_out),
+        Geom::Ball { r_out, .. } => across(r_out).powi(dim as i32),
+        Geom::Cyl { r, a0, a1, .. } => cells(a0, a1) * across(r).powi(dim as i32 - 1),
+    }
+}
+
 /// Cell-centred coordinates filling [a, b] with n = round((b − a)/s) ≥ 1 cells.
 fn exact_axis(a: f64, b: f64, s: f64) -> (Vec<f64>, f64) {
     let n = ((b - a) / s).round().max(1.0) as usize;
@@ -348,6 +371,14 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
         let before = made.len();
         let (x0, x1) = g.range(0);
         let (y0, y1) = if dim > 1 { g.range(1) } else { (0.0, 1.0) };
+        let estimate = lattice_points(g, dim, s) + made.len() as f64;
+        if !(estimate <= MAX_PARTICLES as f64) {
+            return Err(SetupError::TooMany {
+                span: b.span.clone(),
+                estimate,
+                spacing: s,
+            });
+        }
         for (x, cell) in points(g, dim, s) {
             if !kept(&x) {
                 continue;
@@ -392,7 +423,8 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
             capacity,
         });
     }
-    let mut parts = Particles::with_capacity(capacity.max(made.len()));
+    // nparticles is a limit, not an allocation: particle division will grow the store
+    let mut parts = Particles::with_capacity(made.len());
     let mut regions: Vec<RegionSummary> = pr
         .regions
         .iter()

@@ -252,3 +252,22 @@ fn a_region_parameter_set_at_top_level_is_reported() {
         &["gamma", "never used"],
     );
 }
+
+#[test]
+fn absurd_particle_counts_are_errors_not_allocation_failures() {
+    // a capacity beyond what a run can index: a range error at its line
+    assert_msg(
+        "nparticles = 1e12\n",
+        "t.inp:1:14",
+        &["nparticles", "out of range"],
+    );
+    // a spacing that would make 1e12 particles: refused before anything is allocated
+    let d = format!("dimension = 1\ndx = 1e-12\n{REGION}begin_region gas\n do_block 1\n");
+    let pr = load_str(&d, "t.inp", None).unwrap();
+    let e = sphc::setup::make_particles(&pr).unwrap_err().to_string();
+    assert!(e.contains("t.inp:") && e.contains("1.000e12"), "{e}");
+    // a large capacity is a limit, not an allocation
+    let d = format!("dimension = 1\nnparticles = 2000000000\ndx = 0.01\n{REGION}begin_region gas\n do_block 1\n");
+    let pr = load_str(&d, "t.inp", None).unwrap();
+    assert_eq!(sphc::setup::make_particles(&pr).unwrap().0.len(), 100);
+}
