@@ -372,7 +372,7 @@ pub fn make_particles(pr: &Problem) -> Result<(Particles, SetupSummary), SetupEr
         let (x0, x1) = g.range(0);
         let (y0, y1) = if dim > 1 { g.range(1) } else { (0.0, 1.0) };
         let estimate = lattice_points(g, dim, s) + made.len() as f64;
-        if !(estimate <= MAX_PARTICLES as f64) {
+        if estimate.is_nan() || estimate > MAX_PARTICLES as f64 {
             return Err(SetupError::TooMany {
                 span: b.span.clone(),
                 estimate,
