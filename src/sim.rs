@@ -531,7 +531,9 @@ pub fn run(
         };
         let report = report.map_err(|e| match e {
             StepError::System(e) => RunError::Physics(e),
-            e @ StepError::TooSmall { .. } => RunError::Step(e.to_string()),
+            e @ (StepError::TooSmall { .. } | StepError::StageFailed { .. }) => {
+                RunError::Step(e.to_string())
+            }
         })?;
         timers.start(T::Step);
         st.time += report.dt;

@@ -134,6 +134,14 @@ pub enum StepError<E> {
         retries: u32,
         error: f64,
     },
+    /// The retries ran out because a stage kept failing: the last failure.
+    #[error("time step fell to {dt:.3e} s after {retries} retries at t = {t:.6e} s: {cause}")]
+    StageFailed {
+        dt: f64,
+        t: f64,
+        retries: u32,
+        cause: E,
+    },
 }
 
 /// The three new stages of one try from (t, y) with step dt; returns the
@@ -199,13 +207,17 @@ where
     let clipped = dt >= dt_limit;
     let mut dt_try = if clipped { dt_limit } else { dt };
     let mut retries = 0u32;
+    let mut last_failure = None;
     loop {
         // A stage that fails (e.g. a negative density) is a rejected step
         // under error control: the step is redone smaller.
         let (error, k4) = match stages(sys, t, dt_try, y, k1, y_tmp) {
             Ok((k4, e)) => (e, Some(k4)),
             Err(e) if !cfg.error_control => return Err(StepError::System(e)),
-            Err(_) => (f64::INFINITY, None),
+            Err(e) => {
+                last_failure = Some(e);
+                (f64::INFINITY, None)
+            }
         };
         let ratio = error / cfg.err_tol;
         let rk_fact = if error > 0.0 {
@@ -226,11 +238,19 @@ where
             dt_try *= f;
             dt = dt_try;
             if dt_try < MIN_DT_FRACTION * dt_phys || retries > MAX_RETRIES {
-                return Err(StepError::TooSmall {
-                    dt: dt_try,
-                    t,
-                    retries,
-                    error,
+                return Err(match last_failure.take() {
+                    Some(cause) if !error.is_finite() => StepError::StageFailed {
+                        dt: dt_try,
+                        t,
+                        retries,
+                        cause,
+                    },
+                    _ => StepError::TooSmall {
+                        dt: dt_try,
+                        t,
+                        retries,
+                        error,
+                    },
                 });
             }
             continue;
