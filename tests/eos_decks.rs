@@ -193,3 +193,23 @@ fn smooth_vars_spreads_an_initial_temperature_jump() {
         "the interface particles take intermediate energies ({between})"
     );
 }
+
+/// A run that cannot go on (here: a gas at 1e300 K, whose sound speed
+/// overflows) stops with a message naming the particle and what failed,
+/// never a panic or a NaN in a dump.
+#[test]
+fn a_run_that_cannot_continue_names_the_particle() {
+    let deck = "dimension = 1\ndx = 0.1\nmax_time = 1e-6\nhist_dumps = 0\n\
+                set_region g\n material pg\n eos pg\n density 1\n temp 1e300\nend_region\n\
+                begin_region g\n do_block 1\n";
+    let pr = sphc::problem::load_str(deck, "hot.inp", None).unwrap();
+    let dir = scratch("hot");
+    let e = sphc::driver::run_problem(&pr, &dir, ScreenMode::Quiet, false).unwrap_err().to_string();
+    assert!(e.contains("particle") && e.contains("retries"), "{e}");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(!text.contains("NaN") && !text.contains("nan"), "{} holds a NaN", path.display());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
