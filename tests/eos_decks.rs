@@ -204,12 +204,18 @@ fn a_run_that_cannot_continue_names_the_particle() {
                 begin_region g\n do_block 1\n";
     let pr = sphc::problem::load_str(deck, "hot.inp", None).unwrap();
     let dir = scratch("hot");
-    let e = sphc::driver::run_problem(&pr, &dir, ScreenMode::Quiet, false).unwrap_err().to_string();
+    let e = sphc::driver::run_problem(&pr, &dir, ScreenMode::Quiet, false)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("particle") && e.contains("retries"), "{e}");
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(!text.contains("NaN") && !text.contains("nan"), "{} holds a NaN", path.display());
+        assert!(
+            !text.contains("NaN") && !text.contains("nan"),
+            "{} holds a NaN",
+            path.display()
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }
