@@ -19,28 +19,10 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::riemann::{Prim, Riemann, Wave};
+use common::riemann::Wave;
+use common::shock41::{exact, pressure, GAMMA, RHO_L, RHO_R};
 use sphc::cdat::{MetaValue, Table};
 use sphc::particles::Particles;
-
-const R_GAS: f64 = 8.317e7;
-const GAMMA: f64 = 5.0 / 3.0;
-const TEMP: f64 = 300.0;
-const RHO_L: f64 = 4.0;
-const RHO_R: f64 = 1.0;
-
-fn pressure(rho: f64) -> f64 {
-    rho * R_GAS * TEMP
-}
-
-fn exact() -> Riemann {
-    Riemann::solve(
-        Prim::new(RHO_L, 0.0, pressure(RHO_L)),
-        Prim::new(RHO_R, 0.0, pressure(RHO_R)),
-        GAMMA,
-    )
-    .expect("the 4:1 shock tube has a solution")
-}
 
 fn inputs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")

@@ -29,18 +29,13 @@ mod common;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use common::riemann::{integrals, Prim, Riemann, Wave};
+use common::riemann::{integrals, Riemann, Wave};
+use common::shock41::{exact, pressure, RHO_L, RHO_R};
 use common::{l1_error, plateau_mean, shock_position_from, Side};
 use sphc::cdat::Table;
 use sphc::particles::Particles;
 
 /// Gas constant of the manual's perfect gas, erg/(g K).
-const R_GAS: f64 = 8.317e7;
-const GAMMA: f64 = 5.0 / 3.0;
-const MU: f64 = 1.0;
-const TEMP: f64 = 300.0;
-const RHO_L: f64 = 4.0;
-const RHO_R: f64 = 1.0;
 const X_MIN: f64 = -0.4;
 const X_MAX: f64 = 0.6;
 const T_END: f64 = 1.5e-6;
@@ -88,19 +83,6 @@ const MIN_ORDER: f64 = 0.75;
 /// Kernel supports (2h) kept between a wave front and a wall for the
 /// momentum check: the wall ghosts feel a wave one support away.
 const WALL_SUPPORTS: f64 = 2.0;
-
-fn pressure(rho: f64) -> f64 {
-    rho * R_GAS * TEMP / MU
-}
-
-fn exact() -> Riemann {
-    Riemann::solve(
-        Prim::new(RHO_L, 0.0, pressure(RHO_L)),
-        Prim::new(RHO_R, 0.0, pressure(RHO_R)),
-        GAMMA,
-    )
-    .expect("the 4:1 shock tube has a solution")
-}
 
 fn inputs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")

@@ -29,17 +29,13 @@ mod common;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use common::riemann::{Prim, Riemann};
+use common::riemann::Riemann;
+use common::shock41::{exact, pressure, GAMMA, RHO_L, RHO_R};
 use common::{l1_error, shock_position_from, Side};
 use sphc::cdat::Table;
 use sphc::particles::Particles;
 
 /// Gas constant of the manual's perfect gas, erg/(g K).
-const R_GAS: f64 = 8.317e7;
-const GAMMA: f64 = 5.0 / 3.0;
-const TEMP: f64 = 300.0;
-const RHO_L: f64 = 4.0;
-const RHO_R: f64 = 1.0;
 const X_MIN: f64 = -0.4;
 const X_MAX: f64 = 0.6;
 const T_END: f64 = 1.5e-6;
@@ -49,19 +45,6 @@ const LAST_DUMP: &str = "s.15";
 /// tests/shock_tube.rs bounds at N = 500 with the sum density (measured
 /// 4.56e-3, 350, 1.77e8 plus ~20 % margin).
 const L1_SUM: [f64; 3] = [0.0055, 420.0, 2.2e8];
-
-fn pressure(rho: f64) -> f64 {
-    rho * R_GAS * TEMP
-}
-
-fn exact() -> Riemann {
-    Riemann::solve(
-        Prim::new(RHO_L, 0.0, pressure(RHO_L)),
-        Prim::new(RHO_R, 0.0, pressure(RHO_R)),
-        GAMMA,
-    )
-    .expect("the 4:1 shock tube has a solution")
-}
 
 fn inputs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs")

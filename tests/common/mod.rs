@@ -8,6 +8,7 @@
 pub mod noh;
 pub mod riemann;
 pub mod runs;
+pub mod shock41;
 
 /// Mean absolute error of `values` at `xs` against `exact`, optionally
 /// weighted (e.g. by particle volume m/ρ): Σ w|v − exact(x)| / Σ w.
