@@ -558,7 +558,6 @@ pub fn run(
         }
 
         timers.start(T::Io);
-        let totals = Totals::of(p, n_regions);
         let hist_due =
             st.time >= next_time(spec.max_time, spec.hist_dumps, st.n_hist) * (1.0 - 1e-12);
         let finished = st.time >= spec.max_time * (1.0 - 1e-12) || st.step >= spec.max_steps;
@@ -568,7 +567,14 @@ pub fn run(
                 >= next_time(spec.max_time, spec.restart_dumps, st.n_restart) * (1.0 - 1e-12);
         let plot_due =
             st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12);
-        if restart_due || plot_due || finished || out.every_step() {
+        let show = restart_due || plot_due || finished || out.every_step();
+        if !(show || hist_due) {
+            out.end_step();
+            timers.stop();
+            continue;
+        }
+        let totals = Totals::of(p, n_regions);
+        if show {
             out.screen_step(spec, p, st, &totals, &k1.diag);
         }
         if hist_due {
