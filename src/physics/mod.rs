@@ -382,12 +382,11 @@ fn force_sums(cfg: &PhysicsConfig, s: &Evolved, scratch: &Scratch, sides: &[Side
                     continue;
                 }
                 let h = 0.5 * (hi + hall[j]);
-                let (w, dw) = k.w_dw(r, h);
+                let dw = k.dw(r, h);
                 let geom = PairGeom {
                     dx,
                     r,
                     h,
-                    w,
                     grad: dx * (dw / r),
                 };
                 let tm = hydro_pair(&a, &sides[j], &geom, &pp);

@@ -1,7 +1,7 @@
 //! Pair physics as small pure functions (manual §1.3, eqs 2–5 and 7).
 //!
 //! The force loop builds the pair geometry once ([`PairGeom`]: dx = x_i − x_j,
-//! r, the pair smoothing length h̄ = (h_i + h_j)/2, W and ∇_i W); these
+//! r, the pair smoothing length h̄ = (h_i + h_j)/2 and ∇_i W); these
 //! functions return the pair's contribution to particle i. Because the kernel
 //! is evaluated with h̄, ∇_j W_ji = −∇_i W_ij and the two one-sided calls of a
 //! pair give equal and opposite momentum and an energy exchange that cancels:
@@ -30,8 +30,6 @@ pub struct PairGeom {
     pub r: f64,
     /// Pair smoothing length (h_i + h_j)/2.
     pub h: f64,
-    /// W(r, h̄).
-    pub w: f64,
     /// ∇_i W_ij = dW/dr · dx / r.
     pub grad: Vec3,
 }
@@ -155,7 +153,6 @@ mod tests {
             dx,
             r,
             h: 0.5,
-            w: 0.1,
             grad: -2.0 * dx / r,
         };
         (a, b, g)
