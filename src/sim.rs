@@ -148,6 +148,29 @@ impl Totals {
     }
 }
 
+/// out = base + dt Σ c_k r_k for one field of the evolved state.
+fn combine_field<T>(
+    base: &[T],
+    dt: f64,
+    terms: &[(f64, &Evaluation)],
+    sel: fn(&Evaluation) -> &[T],
+    out: &mut Vec<T>,
+) where
+    T: Copy + Default + Send + Sync + std::ops::AddAssign + std::ops::Mul<f64, Output = T>,
+{
+    out.resize(base.len(), T::default());
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(crate::physics::MIN_CHUNK)
+        .for_each(|(i, o)| {
+            let mut acc = base[i];
+            for (c, r) in terms {
+                acc += sel(r)[i] * (dt * c);
+            }
+            *o = acc;
+        });
+}
+
 /// The physics as a [`System`] for the stepper.
 struct Rhs<'a> {
     cfg: &'a PhysicsConfig,
@@ -175,38 +198,11 @@ impl System for Rhs<'_> {
     }
 
     fn combine(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)], out: &mut Evolved) {
-        let n = y.len();
-        let vec_comb = |base: &[Vec3], sel: fn(&Evaluation) -> &[Vec3], out: &mut Vec<Vec3>| {
-            out.resize(n, Vec3::zeros());
-            out.par_iter_mut()
-                .enumerate()
-                .with_min_len(crate::physics::MIN_CHUNK)
-                .for_each(|(i, o)| {
-                    let mut acc = base[i];
-                    for (c, r) in terms {
-                        acc += (dt * c) * sel(r)[i];
-                    }
-                    *o = acc;
-                });
-        };
-        let sca_comb = |base: &[f64], sel: fn(&Evaluation) -> &[f64], out: &mut Vec<f64>| {
-            out.resize(base.len(), 0.0);
-            out.par_iter_mut()
-                .enumerate()
-                .with_min_len(crate::physics::MIN_CHUNK)
-                .for_each(|(i, o)| {
-                    let mut acc = base[i];
-                    for (c, r) in terms {
-                        acc += (dt * c) * sel(r)[i];
-                    }
-                    *o = acc;
-                });
-        };
-        vec_comb(&y.x, |r| &r.rates.dx, &mut out.x);
-        vec_comb(&y.v, |r| &r.rates.dv, &mut out.v);
-        sca_comb(&y.e, |r| &r.rates.de, &mut out.e);
-        sca_comb(&y.h, |r| &r.rates.dh, &mut out.h);
-        sca_comb(&y.rho, |r| &r.rates.drho, &mut out.rho);
+        combine_field(&y.x, dt, terms, |r| &r.rates.dx, &mut out.x);
+        combine_field(&y.v, dt, terms, |r| &r.rates.dv, &mut out.v);
+        combine_field(&y.e, dt, terms, |r| &r.rates.de, &mut out.e);
+        combine_field(&y.h, dt, terms, |r| &r.rates.dh, &mut out.h);
+        combine_field(&y.rho, dt, terms, |r| &r.rates.drho, &mut out.rho);
     }
 
     fn error_norm(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)]) -> f64 {

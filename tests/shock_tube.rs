@@ -47,10 +47,10 @@ const SPHC_KE: f64 = 4.149e9;
 const SPHC_TIME: f64 = 1.452e-6;
 
 // --- bounds at N = 500, err_tol 1e-4 (measured value; margin reason) ---
-/// Measured 4.56e-3 g/cc; 20% margin for drift of the step sequence with
+/// Measured 4.57e-3 g/cc; 20% margin for drift of the step sequence with
 /// platform rounding, still far below the 1.08e-2 of N = 200.
 const L1_RHO_500: f64 = 0.0055;
-/// Measured 350 cm/s; 20% margin as above (N = 200: 821).
+/// Measured 355 cm/s; 18% margin as above (N = 200: 829).
 const L1_U_500: f64 = 420.0;
 /// Measured 1.77e8 dyn/cm²; 24% margin as above (N = 200: 4.15e8).
 const L1_P_500: f64 = 2.2e8;
@@ -67,7 +67,7 @@ const TE_REL: f64 = 0.002;
 const MASS_REL: f64 = 1e-12;
 /// Issue 3: momentum equals the wall impulse to 0.5% (measured ~3e-11).
 const MOMENTUM_REL: f64 = 0.005;
-/// Issue 3: |Echeck| < 0.01% at err_tol 1e-4 (measured 2.8e-3 %).
+/// Issue 3: |Echeck| < 0.01% at err_tol 1e-4 (measured 2.6e-3 %).
 const ECHECK_PCT: f64 = 0.01;
 /// Bulk initial density/pressure equal the deck values: the kernel sum
 /// 2/3 + 1/6 + 1/6 = 1 in floating point, to a few ulps.
