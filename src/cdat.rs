@@ -164,13 +164,23 @@ pub enum CdatError {
 /// 1e-5 ≤ |x| < 1e16, `{:e}` otherwise; zeros as `0` / `-0`).
 /// Non-finite input gives `NaN`/`inf` text, which writers must reject first.
 pub fn format_f64(x: f64) -> String {
+    let mut s = String::new();
+    push_f64(&mut s, x);
+    s
+}
+
+/// [`format_f64`] appended to `out`, without an allocation of its own (the
+/// dump writer's inner loop).
+pub fn push_f64(out: &mut String, x: f64) {
+    use std::fmt::Write as _;
     let a = x.abs();
+    // writing to a String cannot fail
     if x == 0.0 {
-        if x.is_sign_negative() { "-0" } else { "0" }.to_string()
+        out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
     } else if (1e-5..1e16).contains(&a) {
-        format!("{x}")
+        let _ = write!(out, "{x}");
     } else {
-        format!("{x:e}")
+        let _ = write!(out, "{x:e}");
     }
 }
 
@@ -325,7 +335,7 @@ pub fn format_row(values: &[f64], columns: &[String], row: usize) -> Result<Stri
         if j > 0 {
             line.push(' ');
         }
-        line.push_str(&format_f64(x));
+        push_f64(&mut line, x);
     }
     Ok(line)
 }
@@ -368,16 +378,43 @@ pub fn check_table(t: &Table) -> Result<(), CdatError> {
 /// byte; only an I/O error can leave a partial file, so write through
 /// `crate::fsutil::write_atomic`.
 pub fn write_table(w: &mut impl Write, t: &Table) -> Result<(), CdatError> {
+    use rayon::prelude::*;
     check_table(t)?;
     write_header(w, &t.meta, &t.columns, &t.units, Some(t.rows))?;
-    let mut values = vec![0.0; t.columns.len()];
-    for row in 0..t.rows {
-        for (v, col) in values.iter_mut().zip(&t.data) {
-            *v = col[row];
+    // Rows are formatted in parallel in fixed blocks and written in order,
+    // so the bytes do not depend on the thread count.
+    let blocks: Vec<usize> = (0..t.rows).step_by(ROWS_PER_BLOCK).collect();
+    for batch in blocks.chunks(BLOCKS_PER_BATCH) {
+        let texts: Vec<String> = batch
+            .par_iter()
+            .map(|&start| format_block(t, start..(start + ROWS_PER_BLOCK).min(t.rows)))
+            .collect();
+        for text in &texts {
+            w.write_all(text.as_bytes())?;
         }
-        writeln!(w, "{}", format_row(&values, &t.columns, row)?)?;
     }
     Ok(())
+}
+
+/// Rows per parallel formatting task of [`write_table`].
+const ROWS_PER_BLOCK: usize = 2048;
+/// Blocks formatted before they are written: bounds the text held in memory
+/// (about 64 blocks × 2048 rows × 200 bytes = 26 MB for a wide dump).
+const BLOCKS_PER_BATCH: usize = 64;
+
+/// Rows `rows` of a checked table as text, one line each.
+fn format_block(t: &Table, rows: std::ops::Range<usize>) -> String {
+    let mut out = String::with_capacity(rows.len() * t.columns.len() * 20);
+    for row in rows {
+        for (j, col) in t.data.iter().enumerate() {
+            if j > 0 {
+                out.push(' ');
+            }
+            push_f64(&mut out, col[row]);
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// Read state: where we are in the file.
