@@ -498,46 +498,65 @@ impl Builder {
     }
 }
 
-/// CSR neighbour lists for the first `n_query` particles (the real ones),
-/// each list sorted by j ascending — deterministic regardless of thread
-/// count.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
+/// Neighbour lists of the first `n_query` particles (the real ones), each
+/// sorted by j ascending — deterministic regardless of thread count.
+///
+/// The lists stay in the blocks the parallel build wrote them in (one per
+/// work item, lists in visit order) and each particle records where its
+/// list is: no list is copied into a combined array, so building the lists
+/// needs their memory once, not twice.
+#[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
-    /// List i is `j[start[i]..start[i+1]]`; length n_query + 1.
-    pub start: Vec<u32>,
-    pub j: Vec<u32>,
+    blocks: Vec<Vec<u32>>,
+    /// Particle i's list is `blocks[b][o..o + len]` for `at[i] = (b, o, len)`.
+    at: Vec<(u32, u32, u32)>,
 }
 
 impl NeighbourList {
     /// Neighbours of particle i, ascending.
     #[inline]
     pub fn of(&self, i: usize) -> &[u32] {
-        &self.j[self.start[i] as usize..self.start[i + 1] as usize]
+        let (b, o, len) = self.at[i];
+        &self.blocks[b as usize][o as usize..(o + len) as usize]
     }
 
     /// Total number of (i, j) entries (each symmetric pair between two
     /// query particles counts twice).
     pub fn n_pairs(&self) -> usize {
-        self.j.len()
+        self.blocks.iter().map(Vec::len).sum()
     }
 
     /// Number of query particles.
     pub fn len(&self) -> usize {
-        self.start.len().saturating_sub(1)
+        self.at.len()
     }
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Bytes held by the lists and their index.
+    pub fn bytes(&self) -> usize {
+        self.blocks.iter().map(|b| 4 * b.capacity()).sum::<usize>() + 12 * self.at.capacity()
+    }
 }
+
+/// Lists are equal when every particle has the same neighbours (however
+/// they are stored).
+impl PartialEq for NeighbourList {
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && (0..self.len()).all(|i| self.of(i) == other.of(i))
+    }
+}
+impl Eq for NeighbourList {}
 
 /// One work item's output: (i, list length) in visit order, and the lists.
 type TaskLists = (Vec<(u32, u32)>, Vec<u32>);
 
 /// Parallel (rayon) construction; identical output for any thread count.
 /// Work runs leaf by leaf in tree order, in fixed groups of
-/// [`LEAVES_PER_TASK`] leaves; each list is sorted and written to its place
-/// in the index-ordered CSR, so the result does not depend on scheduling.
+/// [`LEAVES_PER_TASK`] leaves; each group's sorted lists form one block of
+/// the result, so the result does not depend on scheduling.
 pub fn neighbour_lists(
     tree: &Tree,
     pos: &[Vec3],
@@ -558,47 +577,44 @@ pub fn neighbour_lists(
             for &id in ids {
                 tree.leaf_lists(id, &mut near, n_query, support, &mut heads, &mut flat);
             }
+            // the growth slack goes before the next blocks are built
+            flat.shrink_to_fit();
             (heads, flat)
         })
         .collect();
-    let mut start = vec![0u32; n_query + 1];
-    for (heads, _) in &groups {
-        for &(i, c) in heads {
-            start[i as usize + 1] = c;
-        }
-    }
     debug_assert!(
-        groups.iter().map(|(_, f)| f.len()).sum::<usize>() <= u32::MAX as usize,
-        "more neighbour entries than a u32 CSR can index"
+        groups.iter().all(|(_, f)| f.len() <= u32::MAX as usize),
+        "more neighbour entries in one block than a u32 can index"
     );
-    for i in 0..n_query {
-        start[i + 1] += start[i];
-    }
-    let mut j = vec![0u32; start[n_query] as usize];
-    for (heads, flat) in &groups {
-        let mut off = 0;
-        for &(i, c) in heads {
-            let (c, dst) = (c as usize, start[i as usize] as usize);
-            j[dst..dst + c].copy_from_slice(&flat[off..off + c]);
+    let mut at = vec![(0u32, 0u32, 0u32); n_query];
+    let mut blocks = Vec::with_capacity(groups.len());
+    for (b, (heads, flat)) in groups.into_iter().enumerate() {
+        let mut off = 0u32;
+        for (i, c) in heads {
+            at[i as usize] = (b as u32, off, c);
             off += c;
         }
+        blocks.push(flat);
     }
-    NeighbourList { start, j }
+    NeighbourList { blocks, at }
 }
 
 /// O(N²) reference with the same rule, for tests.
 pub fn brute_force_lists(pos: &[Vec3], h: &[f64], n_query: usize, support: f64) -> NeighbourList {
     debug_assert!(n_query <= pos.len());
-    let mut start = Vec::with_capacity(n_query + 1);
+    let mut at = Vec::with_capacity(n_query);
     let mut j = Vec::new();
-    start.push(0u32);
     for i in 0..n_query {
+        let before = j.len();
         for k in 0..pos.len() {
             if k != i && interacts(&pos[i], &pos[k], h[i], h[k], support) {
                 j.push(k as u32);
             }
         }
-        start.push(j.len() as u32);
+        at.push((0, before as u32, (j.len() - before) as u32));
     }
-    NeighbourList { start, j }
+    NeighbourList {
+        blocks: vec![j],
+        at,
+    }
 }

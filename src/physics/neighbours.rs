@@ -64,6 +64,8 @@ pub fn build(
     scratch.h.extend_from_slice(&s.h);
     scratch.h.extend_from_slice(&g.h);
     if !reuse {
+        // the old lists go first, so old and new never coexist in memory
+        scratch.nl = NeighbourList::default();
         let tree = Tree::build(&scratch.pos, &scratch.h, dim);
         scratch.nl = neighbour_lists(
             &tree,

@@ -64,7 +64,7 @@ fn clustered(seed: u64, n: usize, dim: usize) -> (Vec<Vec3>, Vec<f64>) {
 }
 
 fn assert_same(tree: &NeighbourList, brute: &NeighbourList, what: &str) {
-    assert_eq!(tree.start.len(), brute.start.len(), "{what}");
+    assert_eq!(tree.len(), brute.len(), "{what}");
     for i in 0..brute.len() {
         assert_eq!(tree.of(i), brute.of(i), "{what}: particle {i}");
     }
@@ -88,7 +88,7 @@ fn uniform_sets_match_brute_force() {
             if n == 1 {
                 let tree = Tree::build(&pos, &h, dim);
                 let l = neighbour_lists(&tree, &pos, &h, 1, SUPPORT);
-                assert_eq!(l.start, vec![0, 0]);
+                assert_eq!((l.len(), l.of(0)), (1, &[][..]));
                 continue;
             }
             let n_query = n;
@@ -302,7 +302,7 @@ fn empty_set() {
     let tree = Tree::build(&[], &[], 3);
     assert!(tree.is_empty());
     let l = neighbour_lists(&tree, &[], &[], 0, SUPPORT);
-    assert_eq!(l.start, vec![0]);
+    assert!(l.is_empty());
     assert_eq!(l.n_pairs(), 0);
     let mut out = Vec::new();
     tree.within(&[], Vec3::zeros(), 1.0, &mut out);
