@@ -10,8 +10,10 @@
 //!    (`reflect`: bounced back);
 //! 2. commit of the trial state the last evaluation proposed (EOS history,
 //!    per-bond state), which reports whether anything changed;
-//! 3. quiet-start release (§2.6): a particle that melts or vaporizes loses
-//!    its density correction for good;
+//! 3. quiet-start decay and release (§2.6): in a strength run the density
+//!    correction of a particle decays with its distortion, linearly to none
+//!    at 10 % strain ([`decay_quiet`]); a particle that melts or vaporizes
+//!    loses it for good;
 //! 4. defrost (§2.10): the particles of a frozen region whose defrost time
 //!    has come are freed (the run's steps land on that time);
 //! 5. hot-particle drop (§1.4, [`watch_hot`], called by the run loop with
@@ -68,11 +70,12 @@ pub fn after_step(
         committed |= bonds.commit(trial);
     }
     let reordered = zones(spec, p, &crossings, flows);
+    let decayed = decay_quiet(p, &ev.strain);
     let released = release_quiet(spec, p);
     let thawed = p.defrost(&spec.region_frozen, t);
     Outcome {
         reordered,
-        stale: reordered || crossed || committed || released || thawed || driven,
+        stale: reordered || crossed || committed || decayed || released || thawed || driven,
     }
 }
 
@@ -279,18 +282,117 @@ pub fn drive(
     changed
 }
 
-/// Quiet start ends for a particle that melts or vaporizes (§2.6): its
-/// correction is set to 1 for good. True if any changed.
-pub fn release_quiet(spec: &RunSpec, p: &mut Particles) -> bool {
-    let Some(limit) = spec.quiet else {
+/// The distortion at which the quiet-start correction is gone (§2.6: "the
+/// corrections set to zero if the particle's strain reaches 10%").
+pub const QUIET_DECAY_STRAIN: f64 = 0.1;
+
+/// The quiet-start correction of a particle whose setup correction is
+/// `r0_setup` and whose distortion has reached `strain` (its running
+/// maximum): linear from `r0_setup` at 0 to exactly 1 at
+/// [`QUIET_DECAY_STRAIN`] and beyond (docs/physics.md, "Quiet start").
+pub fn quiet_correction(r0_setup: f64, strain: f64) -> f64 {
+    if strain >= QUIET_DECAY_STRAIN {
+        1.0
+    } else {
+        1.0 + (r0_setup - 1.0) * (1.0 - strain / QUIET_DECAY_STRAIN)
+    }
+}
+
+/// Quiet start decays with distortion (§2.6) in a strength run: each
+/// particle's running maximum of its distortion takes in `strain` (the
+/// accepted state's, from the strength family; empty: nothing to do) and
+/// its correction r0 follows [`quiet_correction`]. Monotone: the running
+/// maximum never decreases, so a correction never comes back. True if any
+/// r0 changed.
+pub fn decay_quiet(p: &mut Particles, strain: &[f64]) -> bool {
+    if !p.groups.quiet_decay || strain.is_empty() {
         return false;
-    };
+    }
     let mut changed = false;
-    for i in 0..p.len() {
-        if p.r0[i] != 1.0 && p.phase[i] >= limit {
-            p.r0[i] = 1.0;
+    for (i, &eps) in strain.iter().enumerate() {
+        if p.r0_setup[i] == 1.0 || eps <= p.qs_strain[i] {
+            continue;
+        }
+        p.qs_strain[i] = eps;
+        let r0 = quiet_correction(p.r0_setup[i], eps);
+        if r0 != p.r0[i] {
+            p.r0[i] = r0;
             changed = true;
         }
     }
     changed
+}
+
+/// Quiet start ends for a particle that melts or vaporizes (§2.6): its
+/// correction is set to 1 for good (with its setup value, so that the
+/// decay of a strength run cannot bring it back). True if any changed.
+pub fn release_quiet(spec: &RunSpec, p: &mut Particles) -> bool {
+    let Some(limit) = spec.quiet else {
+        return false;
+    };
+    let decay = p.groups.quiet_decay;
+    let mut changed = false;
+    for i in 0..p.len() {
+        if p.r0[i] != 1.0 && p.phase[i] >= limit {
+            p.r0[i] = 1.0;
+            if decay {
+                p.r0_setup[i] = 1.0;
+            }
+            changed = true;
+        }
+    }
+    changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A setup correction at a free-surface edge (§2.6: "about 10%") and
+    /// one at a corner ("could be 30%").
+    const SETUP: [f64; 2] = [1.1, 1.3];
+
+    #[test]
+    fn quiet_correction_is_gone_at_ten_percent_and_halfway_at_five() {
+        for r in SETUP {
+            assert_eq!(quiet_correction(r, 0.0), r);
+            assert_eq!(quiet_correction(r, QUIET_DECAY_STRAIN), 1.0);
+            assert_eq!(quiet_correction(r, 0.37), 1.0);
+            let half = quiet_correction(r, 0.05);
+            assert!(
+                (half - (1.0 + 0.5 * (r - 1.0))).abs() <= 4.0 * f64::EPSILON,
+                "{half} at 5 % for {r}"
+            );
+            // monotone between: more strain, less correction
+            let mut last = r;
+            for k in 1..=20 {
+                let now = quiet_correction(r, 0.005 * k as f64);
+                assert!(now < last, "not decreasing at {k}");
+                last = now;
+            }
+        }
+    }
+
+    #[test]
+    fn decay_keeps_the_running_maximum() {
+        let mut p = Particles::default();
+        for _ in 0..3 {
+            p.push(Vec3::zeros(), Vec3::zeros(), 1.0, 1.0, 1.0, 300.0, 0, 0);
+        }
+        p.groups.quiet_decay = true;
+        p.r0_setup = vec![1.2, 1.2, 1.0];
+        p.r0 = p.r0_setup.clone();
+        p.qs_strain = vec![0.0; 3];
+        assert!(decay_quiet(&mut p, &[0.05, 0.2, 0.5]));
+        assert!((p.r0[0] - 1.1).abs() < 1e-15);
+        assert_eq!(p.r0[1], 1.0);
+        assert_eq!(p.r0[2], 1.0);
+        assert_eq!(p.qs_strain[2], 0.0, "no correction: nothing to track");
+        // the strain falls back: the correction does not come back
+        assert!(!decay_quiet(&mut p, &[0.01, 0.0, 0.0]));
+        assert!((p.r0[0] - 1.1).abs() < 1e-15);
+        assert_eq!(p.qs_strain, vec![0.05, 0.2, 0.0]);
+        // an empty strain (no corrections left): nothing
+        assert!(!decay_quiet(&mut p, &[]));
+    }
 }

@@ -144,6 +144,18 @@ crate::particle_store! {
             temp_var: f64 = 1.0, "1", cols [0 => col(31, "temp_var", Base, All)];
         }
         visc_switch {}
+        // Quiet start with strength (§2.6): the correction decays with the
+        // particle's distortion (`events::decay_quiet`); a strength run
+        // with quiet-start particles.
+        quiet_decay {
+            /// The quiet-start correction at setup, ρ_setup/ρ_sum(t = 0);
+            /// 1 once released (melted or vaporized).
+            r0_setup: f64 = 1.0, "1", cols [0 => col(47, "r0_setup", Restart, All)];
+            /// Running maximum of the particle's distortion: the largest
+            /// |deviatoric pair strain| of its intact bonds at any accepted
+            /// step (the `eps` column's running max); never decreases.
+            qs_strain: f64 = 0.0, "1", cols [0 => col(48, "qs_strain", Restart, All)];
+        }
         // `fracture` on (§3.11): recomputed from the bonds when a dump is written.
         fracture {
             /// Number of the particle's bonds that are broken (§3.11 `nfrac`).

@@ -128,6 +128,11 @@ pub struct Evaluation {
     /// The per-bond trial state a bonded family (strength) proposes from the
     /// committed bonds; None while no family changes bond state.
     pub bonds: Option<crate::bonds::BondTrial>,
+    /// Per particle, its distortion in this state (the strength family's
+    /// largest |deviatoric pair strain|, `StrengthRow::eps`), which the
+    /// quiet-start correction decays with (§2.6); empty unless a strength
+    /// run has quiet-start corrections.
+    pub strain: Vec<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -283,6 +288,7 @@ pub fn evaluate(
         rows
     };
     let mut rows = rows;
+    let mut strain = Vec::new();
     let bonds = match (&cfg.strength, c.bonds) {
         (Some(f), Some(b)) => {
             // (timed as hydro: the force phase)
@@ -302,6 +308,9 @@ pub fn evaluate(
                 row.dv += x.dv;
                 row.de += x.de;
                 row.dt = row.dt.min(x.dt);
+            }
+            if !c.r0.is_empty() {
+                strain = extra.iter().map(|x| x.eps).collect();
             }
             trial
         }
@@ -323,6 +332,7 @@ pub fn evaluate(
         derived: d,
         diag,
         bonds,
+        strain,
     })
 }
 

@@ -820,6 +820,8 @@ fn mirror_bond_run_restarts_bit_for_bit() {
     };
     let nbr = String::from_utf8(read(run_dir.join("s.02.nbr"))).unwrap();
     assert!(nbr.starts_with("i j image "), "no image column");
+    // the restart below crosses the decay of the quiet start (§2.6)
+    quiet_start_decays_with_strain(&run_dir.join("s.02"), &run_dir.join("s.04"));
     let k = 2;
     let d = TempDir::new("mirror-restart-k2");
     crate::common::runs::stage_restart(&run_dir, d.path(), k);
@@ -841,4 +843,50 @@ fn mirror_bond_run_restarts_bit_for_bit() {
             "{name} differs after the restart"
         );
     }
+}
+
+/// Quiet start with strength (§2.6) in two dumps of one run, `a` before
+/// `b`: every particle's r0 is the decay law of its setup correction and
+/// its running strain, exactly (r0 = 1 bit for bit once the strain reached
+/// 10 %); the running strain never decreases; and between the dumps some
+/// particle with a correction passed 10 % and some other is partly decayed
+/// (the checks can fail), so a restart from `a` crosses the decay.
+fn quiet_start_decays_with_strain(a: &std::path::Path, b: &std::path::Path) {
+    use sphc::events::{quiet_correction, QUIET_DECAY_STRAIN};
+    let (da, db) = (
+        sphc::dump::read_dump(a).unwrap().particles,
+        sphc::dump::read_dump(b).unwrap().particles,
+    );
+    for p in [&da, &db] {
+        assert!(p.groups.quiet_decay, "no r0_setup, qs_strain columns");
+        for i in 0..p.len() {
+            let want = quiet_correction(p.r0_setup[i], p.qs_strain[i]);
+            assert_eq!(p.r0[i].to_bits(), want.to_bits(), "r0 of {}", p.pnum[i]);
+            if p.qs_strain[i] >= QUIET_DECAY_STRAIN {
+                assert_eq!(p.r0[i], 1.0);
+            }
+        }
+    }
+    assert_eq!(da.pnum, db.pnum);
+    let mut passed = 0;
+    let mut partial = 0;
+    for i in 0..da.len() {
+        assert!(
+            db.qs_strain[i] >= da.qs_strain[i],
+            "strain of {} fell",
+            da.pnum[i]
+        );
+        if da.r0_setup[i] != 1.0 && da.r0[i] != 1.0 && db.r0[i] == 1.0 {
+            passed += 1;
+        }
+        if db.r0_setup[i] != 1.0 && db.qs_strain[i] > 0.0 && db.r0[i] != 1.0 {
+            assert!((db.r0[i] - 1.0).abs() < (db.r0_setup[i] - 1.0).abs());
+            partial += 1;
+        }
+    }
+    eprintln!("quiet start: {passed} particles lost their correction between the dumps, {partial} partly decayed");
+    assert!(
+        passed > 0 && partial > 0,
+        "{passed} passed 10 %, {partial} partly decayed"
+    );
 }

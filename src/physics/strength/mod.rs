@@ -176,6 +176,9 @@ pub struct StrengthRow {
     pub de: f64,
     /// Step limit h/√(c² + 4G/(3ρ)), s.
     pub dt: f64,
+    /// The particle's distortion: the largest |s − βθ| over its intact
+    /// bonds (the `eps` dump column of this state; quiet-start decay, §2.6).
+    pub eps: f64,
 }
 
 /// Per-particle dump diagnostics (§3.7–3.10).
@@ -536,15 +539,20 @@ impl Strength {
     ) -> (Vec<StrengthRow>, Option<BondTrial>) {
         let theta = self.dilatation(v, bonds, kernel);
         let outs = self.bond_pass(v, bonds, &theta, kernel);
+        let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let rows = (0..v.x.len())
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|i| {
                 let mut dv = Vec3::zeros();
                 let mut de = 0.0;
+                let mut eps = 0.0_f64;
                 for l in bonds.of(i) {
                     let j = l.other as usize;
                     let o = &outs[l.bond as usize];
+                    if !broken.is_some_and(|f| f[l.bond as usize]) {
+                        eps = eps.max(o.e.abs());
+                    }
                     if o.force.f == 0.0 && o.force.q == 0.0 {
                         continue;
                     }
@@ -563,6 +571,7 @@ impl Strength {
                     } else {
                         f64::INFINITY
                     },
+                    eps,
                 }
             })
             .collect();
