@@ -10,10 +10,10 @@
 //!    (`reflect`: bounced back);
 //! 2. commit of the trial state the last evaluation proposed (EOS history,
 //!    per-bond state), which reports whether anything changed;
-//! 3. quiet-start decay and release (§2.6): in a strength run the density
-//!    correction of a particle decays with its distortion, linearly to none
-//!    at 10 % strain ([`decay_quiet`]); a particle that melts or vaporizes
-//!    loses it for good;
+//! 3. quiet-start decay and release (§2.6): in a yielding strength run the
+//!    density correction of a particle decays with its plastic distortion,
+//!    linearly to none at 10 % strain ([`decay_quiet`]); a particle that
+//!    melts or vaporizes loses it for good;
 //! 4. defrost (§2.10): the particles of a frozen region whose defrost time
 //!    has come are freed (the run's steps land on that time);
 //! 5. hot-particle drop (§1.4, [`watch_hot`], called by the run loop with
@@ -298,9 +298,10 @@ pub fn quiet_correction(r0_setup: f64, strain: f64) -> f64 {
     }
 }
 
-/// Quiet start decays with distortion (§2.6) in a strength run: each
-/// particle's running maximum of its distortion takes in `strain` (the
-/// accepted state's, from the strength family; empty: nothing to do) and
+/// Quiet start decays with distortion (§2.6) in a yielding strength run:
+/// each particle's running maximum of its plastic distortion takes in
+/// `strain` (the accepted state's, from the strength family; empty:
+/// nothing to do) and
 /// its correction r0 follows [`quiet_correction`]. Monotone: the running
 /// maximum never decreases, so a correction never comes back. True if any
 /// r0 changed.

@@ -145,15 +145,15 @@ crate::particle_store! {
         }
         visc_switch {}
         // Quiet start with strength (§2.6): the correction decays with the
-        // particle's distortion (`events::decay_quiet`); a strength run
-        // with quiet-start particles.
+        // particle's plastic distortion (`events::decay_quiet`); a run with
+        // a yielding strength law and quiet-start particles.
         quiet_decay {
             /// The quiet-start correction at setup, ρ_setup/ρ_sum(t = 0);
             /// 1 once released (melted or vaporized).
             r0_setup: f64 = 1.0, "1", cols [0 => col(47, "r0_setup", Restart, All)];
-            /// Running maximum of the particle's distortion: the largest
-            /// |deviatoric pair strain| of its intact bonds at any accepted
-            /// step (the `eps` column's running max); never decreases.
+            /// Running maximum of the particle's plastic distortion: the
+            /// largest |plastic pair strain| ε_p of its intact bonds at any
+            /// accepted step; never decreases.
             qs_strain: f64 = 0.0, "1", cols [0 => col(48, "qs_strain", Restart, All)];
         }
         // `fracture` on (§3.11): recomputed from the bonds when a dump is written.

@@ -533,10 +533,10 @@ pub fn attach_bonds(spec: &RunSpec, p: &mut Particles) -> Result<(), RunError> {
         p.groups.weibull = true;
         p.weibull = w;
     }
-    if p.bonds.is_none() && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0) {
-        // §2.6: in a strength run the quiet-start correction decays with
-        // the distortion (`events::decay_quiet`); a restart dump brings
-        // the setup correction and the running strain with it
+    if f.plastic && p.bonds.is_none() && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0) {
+        // §2.6: in a yielding strength run the quiet-start correction
+        // decays with the plastic distortion (`events::decay_quiet`); a
+        // restart dump brings the setup correction and the running strain
         p.groups.quiet_decay = true;
         p.r0_setup.clone_from(&p.r0);
         p.qs_strain = vec![0.0; p.len()];

@@ -128,10 +128,10 @@ pub struct Evaluation {
     /// The per-bond trial state a bonded family (strength) proposes from the
     /// committed bonds; None while no family changes bond state.
     pub bonds: Option<crate::bonds::BondTrial>,
-    /// Per particle, its distortion in this state (the strength family's
-    /// largest |deviatoric pair strain|, `StrengthRow::eps`), which the
-    /// quiet-start correction decays with (§2.6); empty unless a strength
-    /// run has quiet-start corrections.
+    /// Per particle, its permanent distortion in this state (the strength
+    /// family's largest |plastic pair strain|, `StrengthRow::eps`), which
+    /// the quiet-start correction decays with (§2.6); empty unless a
+    /// yielding strength run has quiet-start corrections.
     pub strain: Vec<f64>,
 }
 
@@ -309,7 +309,7 @@ pub fn evaluate(
                 row.de += x.de;
                 row.dt = row.dt.min(x.dt);
             }
-            if !c.r0.is_empty() {
+            if f.plastic && !c.r0.is_empty() {
                 strain = extra.iter().map(|x| x.eps).collect();
             }
             trial

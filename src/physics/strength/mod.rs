@@ -176,8 +176,9 @@ pub struct StrengthRow {
     pub de: f64,
     /// Step limit h/√(c² + 4G/(3ρ)), s.
     pub dt: f64,
-    /// The particle's distortion: the largest |s − βθ| over its intact
-    /// bonds (the `eps` dump column of this state; quiet-start decay, §2.6).
+    /// The particle's permanent distortion: the largest |ε_p| (plastic
+    /// pair strain, trial of this state) over its intact bonds; what the
+    /// quiet-start correction decays with (§2.6).
     pub eps: f64,
 }
 
@@ -551,7 +552,7 @@ impl Strength {
                     let j = l.other as usize;
                     let o = &outs[l.bond as usize];
                     if !broken.is_some_and(|f| f[l.bond as usize]) {
-                        eps = eps.max(o.e.abs());
+                        eps = eps.max(o.state.eps_p.abs());
                     }
                     if o.force.f == 0.0 && o.force.q == 0.0 {
                         continue;
