@@ -885,6 +885,12 @@ fn strength_options_without_effect(pr: &Problem) -> Vec<(String, Option<Span>)> 
             set("slip_regions"),
         ));
     }
+    if !p.quiet_decay && !any(&|m| m.yields()) {
+        out.push((
+            "`quiet_decay` has no effect: the quiet-start correction decays only in a strength run with a yielding law (§2.6), and no region has one".to_string(),
+            set("quiet_decay"),
+        ));
+    }
     if p.fracture && !any(&|m| m != Model::NoStrength) {
         out.push((
             "`fracture` has no effect: it breaks the bonds of a strength model (\"Strength must be enabled for the fracture model to work\", §3.11), and no region has one: set `strength_model`".to_string(),
@@ -1153,6 +1159,7 @@ fn strength_from_problem(pr: &Problem) -> Result<Option<crate::physics::Strength
         cal: Calibration::of(p.dimension as usize),
         n_regions: nr,
         plastic: flat.iter().any(|l| l.flow.model.yields()),
+        quiet_decay: p.quiet_decay && flat.iter().any(|l| l.flow.model.yields()),
         rate_on: flat
             .iter()
             .any(|l| l.flow.model.yields() && l.flow.c.is_some()),

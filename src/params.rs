@@ -82,6 +82,7 @@ crate::param_table! {
     smooth_vars: i64 = 0, Kind::Int, "", [NONNEG, Some(Bound::Incl(MAX_SMOOTH_PASSES as f64))], "§4.1", "Kernel-smoothing passes over the initial specific energy, across region interfaces: each pass replaces e_i by its SPH average, spreading an initial temperature jump over about 2h (the density jump is already spread by the sum of masses; the pressure follows from both). A uniform field is unchanged.";
     quiet_start: bool = false, Kind::Bool, "", [None, None], "§2.6", "Quiet start for solids and liquids (turns quiet_start_solid off).";
     quiet_start_solid: bool = true, Kind::Bool, "", [None, None], "§2.6", "Quiet start for solids.";
+    quiet_decay: bool = true, Kind::Bool, "", [None, None], "§2.6", "In a strength run with a yielding law, each quiet-start correction decays with the particle's plastic pair strain and is gone at 10 % (the manual's rule); false keeps the setup correction for the run (a free surface keeps its neighbour deficit whatever its strain).";
     update_density: bool = true, Kind::Bool, "", [None, None], "§2.6", "Replace densities by the quiet-start density (false only for tests).";
     pmin: f64 = -1e9, Kind::Real, "dyn/cm^2", [None, None], "§3.3", "Most negative volumetric pressure of solids.";
     pmin_liq: f64 = -1e6, Kind::Real, "dyn/cm^2", [None, None], "§3.3", "Most negative pressure of liquids.";

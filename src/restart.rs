@@ -530,7 +530,7 @@ fn restart_in_pool(inv: &Invocation, screen: ScreenMode) -> Result<Ending, Drive
             }
             Some(_) => {}
         }
-        if f.plastic && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0) {
+        if f.quiet_decay && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0) {
             return Err(err(
                 &rs_path,
                 "this strength run has quiet-start corrections (r0), but rs has no r0_setup and qs_strain columns (their decay with strain, §2.6)",

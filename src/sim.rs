@@ -533,7 +533,8 @@ pub fn attach_bonds(spec: &RunSpec, p: &mut Particles) -> Result<(), RunError> {
         p.groups.weibull = true;
         p.weibull = w;
     }
-    if f.plastic && p.bonds.is_none() && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0) {
+    if f.quiet_decay && p.bonds.is_none() && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0)
+    {
         // §2.6: in a yielding strength run the quiet-start correction
         // decays with the plastic distortion (`events::decay_quiet`); a
         // restart dump brings the setup correction and the running strain

@@ -799,7 +799,9 @@ fn mirror_bond_run_restarts_bit_for_bit() {
         .replace("dx = 0.381/6", "dx = 0.381/3")
         .replace("origin 0 0 0.03175", "origin 0 0 0.0635")
         .replace("max_time = 1.0e-4", "max_time = 2.0e-5")
-        .replace("restart_dumps = 10", "restart_dumps = 4");
+        .replace("restart_dumps = 10", "restart_dumps = 4")
+        // the decay of the quiet start is restarted too (the deck keeps it off)
+        .replace("quiet_decay = false", "quiet_decay = true");
     let full = TempDir::new("mirror-restart-full");
     let deck = full.path().join("t.inp");
     std::fs::write(&deck, &deck_text).unwrap();

@@ -268,16 +268,16 @@ const TAYLOR_LF: f64 = 1.62;
 /// Experiment: impact-end diameter 13.6 mm.
 const TAYLOR_DF: f64 = 1.36;
 /// The bound on the impact-end diameter (8 %); measured at R/3
-/// −3.3 % (with the bonds through the symmetry planes and the wall, the
-/// viscosity switch and the quiet start decaying with plastic strain;
-/// +75 % without the mirror bonds, −14 % with the decay but the full
-/// viscosity, docs/validation.md).
+/// +4.1 % (with the bonds through the symmetry planes and the wall; +75 %
+/// without them, the foot flowing out along the wall; −14 % with the
+/// quiet start decaying, which the deck turns off: docs/validation.md).
 const TAYLOR_DF_TOL: f64 = 0.08;
 /// At 3 particles per radius the spacing, 0.127 cm, is 7.8 % of Lf; the
 /// coarse rod's final length may be 2.5 spacings from the experiment
-/// (20 %; measured +8.1 %, 1.0 spacing, with the viscosity switch; +16.9 %
-/// with the full viscosity, whose stress grows with h; docs/validation.md).
-/// The 5 % is for the full-size run.
+/// (20 %; measured +18 %, 2.3 spacings: the artificial viscosity, whose
+/// stress grows with h, still resists the plastic flow; +8.1 % with the
+/// viscosity switch; the R/6 deck is +14 %, docs/validation.md). The
+/// issue's 5 % is for the full-size run.
 const TAYLOR_COARSE_LF_DX: f64 = 2.5;
 /// Energy conserved: |Echeck| below 0.01 % (measured 2.1e-4 %).
 const TAYLOR_ECHECK: f64 = 0.01;

@@ -412,6 +412,7 @@ mod tests {
             laws: vec![Some(law)],
             g_max: vec![law.g],
             plastic: false,
+            quiet_decay: false,
             rate_on: false,
             temp_on: false,
             fracture: vec![true],

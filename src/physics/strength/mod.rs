@@ -121,6 +121,9 @@ pub struct Strength {
     pub g_max: Vec<f64>,
     /// Some law yields: the bonds carry the plasticity group.
     pub plastic: bool,
+    /// The quiet-start correction decays with plastic strain (§2.6:
+    /// `quiet_decay`, and some law yields).
+    pub quiet_decay: bool,
     /// Some law has a strain-rate factor / a softening factor (dump columns).
     pub rate_on: bool,
     pub temp_on: bool,
