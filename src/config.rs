@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::boundary::{
-    Boundaries, BoundaryKind as Kind, Inflow, Outflow, Periodic, Reflect, Side, WallLayer,
+    Boundaries, BoundaryKind as Kind, Inflow, Outflow, Periodic, Reflect, Side, SoftReflect,
+    WallLayer,
 };
 use crate::dump::DumpOptions;
 use crate::kernel::KernelChoice;
@@ -182,17 +183,23 @@ pub fn check_supported(pr: &Problem) -> Result<(), ConfigError> {
         use BoundaryKind as B;
         let works = matches!(
             b.kind,
-            B::Reflect | B::Periodic | B::Inflow | B::Outflow | B::Fixed | B::Glued
+            B::Reflect
+                | B::SoftReflect
+                | B::Periodic
+                | B::Inflow
+                | B::Outflow
+                | B::Fixed
+                | B::Glued
         );
         if !works {
             refuse(
                 Some(b.span.clone()),
                 format!(
-                    "boundary type `{}` is not implemented in this version of sphc (only reflect, inflow, outflow, fixed, glued and periodic)",
+                    "boundary type `{}` is not implemented in this version of sphc (only reflect, soft_reflect, inflow, outflow, fixed, glued and periodic)",
                     b.kind.name()
                 ),
             );
-        } else if matches!(b.kind, B::Inflow | B::Outflow) && has_strength(pr) {
+        } else if matches!(b.kind, B::Inflow | B::Outflow | B::SoftReflect) && has_strength(pr) {
             refuse(
                 Some(b.span.clone()),
                 format!(
@@ -344,6 +351,32 @@ fn particle_edge(p: &Particles, axis: usize, side: Side, h_inp: f64) -> f64 {
     best.unwrap_or(0.0)
 }
 
+/// The lattice spacing (h / h_inp) of the free particle nearest the plane
+/// inside: the spacing a zone's buffer or a soft_reflect layer continues.
+fn spacing_inside(
+    p: &Particles,
+    plane: &Reflect,
+    h_inp: f64,
+    b: &crate::problem::BoundarySpec,
+) -> Result<f64, ConfigError> {
+    let nearest = (0..p.len())
+        .filter(|&i| p.frozen.get(i).is_none_or(|&c| c == crate::particles::FREE))
+        .map(|i| (plane.distance(&p.s.x[i]), i))
+        .filter(|d| d.0 >= 0.0)
+        .min_by(|x, y| x.0.total_cmp(&y.0));
+    match nearest {
+        Some((_, i)) => Ok(p.s.h[i] / h_inp),
+        None => Err(ConfigError::Unsupported {
+            what: format!(
+                "`boundary {} {}`: no particle lies inside the plane to fill its zone",
+                b.face.name(),
+                b.kind.name()
+            ),
+            span: b.span.clone(),
+        }),
+    }
+}
+
 /// The relative mismatch allowed between a periodic pair's explicit
 /// positions and its offset: both are deck numbers, so only rounding.
 const PERIOD_TOL: f64 = 1e-9;
@@ -445,26 +478,20 @@ pub fn boundaries(pr: &Problem, p: &Particles) -> Result<Boundaries, ConfigError
                     glued: b.kind == BoundaryKind::Glued,
                 }));
             }
+            BoundaryKind::SoftReflect => {
+                let pos = b.position.unwrap_or_else(edge);
+                let dx = spacing_inside(p, &Reflect { axis: a, side, pos }, h_inp, b)?;
+                kinds.push(Arc::new(SoftReflect {
+                    axis: a,
+                    side,
+                    pos,
+                    depth: SoftReflect::depth_for(dx, h_inp),
+                }));
+            }
             BoundaryKind::Outflow | BoundaryKind::Inflow => {
                 let pos = b.position.unwrap_or_else(edge);
-                let plane = Reflect { axis: a, side, pos };
-                // the lattice spacing of the particle nearest the plane inside
-                let nearest = (0..p.len())
-                    .filter(|&i| p.frozen.get(i).is_none_or(|&c| c == crate::particles::FREE))
-                    .map(|i| (plane.distance(&p.s.x[i]), i))
-                    .filter(|d| d.0 >= 0.0)
-                    .min_by(|x, y| x.0.total_cmp(&y.0));
-                let Some((_, i)) = nearest else {
-                    return Err(ConfigError::Unsupported {
-                        what: format!(
-                            "`boundary {} {}`: no particle lies inside the plane to fill its zone",
-                            b.face.name(),
-                            b.kind.name()
-                        ),
-                        span: b.span.clone(),
-                    });
-                };
-                let depth = Inflow::depth_for(p.s.h[i] / h_inp, h_inp);
+                let dx = spacing_inside(p, &Reflect { axis: a, side, pos }, h_inp, b)?;
+                let depth = Inflow::depth_for(dx, h_inp);
                 if b.kind == BoundaryKind::Inflow {
                     kinds.push(Arc::new(Inflow {
                         axis: a,

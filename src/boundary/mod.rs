@@ -38,6 +38,7 @@ pub mod inflow;
 pub mod outflow;
 pub mod periodic;
 pub mod reflect;
+pub mod soft_reflect;
 pub mod wall_layer;
 
 use std::fmt::Debug;
@@ -49,6 +50,7 @@ pub use inflow::Inflow;
 pub use outflow::Outflow;
 pub use periodic::Periodic;
 pub use reflect::{Reflect, Side, Wall};
+pub use soft_reflect::SoftReflect;
 pub use wall_layer::WallLayer;
 
 impl Zone {
@@ -114,6 +116,13 @@ pub trait BoundaryKind: Send + Sync + Debug {
     /// Signed distance of `x` inside the domain from this boundary
     /// (negative beyond it).
     fn distance(&self, x: &Vec3) -> f64;
+    /// Does a particle at `x` need an image, when images within `reach`
+    /// of the boundary (beyond it) interact with the domain? A mirror's
+    /// images lie as far beyond as their sources inside (the default); a
+    /// translated layer (`soft_reflect`) images a band further in.
+    fn wants_image(&self, x: &Vec3, reach: f64) -> bool {
+        self.distance(x) < reach
+    }
     /// The ghost image of a particle at (x, v).
     fn image(&self, x: Vec3, v: Vec3) -> (Vec3, Vec3);
     /// The state a ghost made by this boundary carries, from its source's.
@@ -137,6 +146,11 @@ pub trait BoundaryKind: Send + Sync + Debug {
     /// Does the kind image particles? (Zones and wall layers do not.)
     fn makes_ghosts(&self) -> bool {
         self.zone().is_none()
+    }
+    /// Are particles that cross it removed (`soft_reflect`)? The events
+    /// then account them as outflow.
+    fn removes(&self) -> bool {
+        false
     }
     /// A wall of the setup's own particles (`fixed`, `glued`).
     fn layer(&self) -> Option<WallLayer> {
@@ -240,14 +254,14 @@ impl Boundaries {
             // boundaries, by the same test
             let n_prev = out.len();
             for i in 0..x.len() {
-                if b.distance(&x[i]) < reach(h[i]) {
+                if b.wants_image(&x[i], reach(h[i])) {
                     let (gx, gv) = b.image(x[i], v[i]);
                     out.push(gx, gv, h[i], i as u32, 1 << w);
                 }
             }
             for g in 0..n_prev {
                 let (gx, gv, gh, gs, gm) = (out.x[g], out.v[g], out.h[g], out.src[g], out.mask[g]);
-                if gm & same_axis == 0 && b.distance(&gx) < reach(gh) {
+                if gm & same_axis == 0 && b.wants_image(&gx, reach(gh)) {
                     let (ix, iv) = b.image(gx, gv);
                     out.push(ix, iv, gh, gs, gm | (1 << w));
                 }
@@ -284,10 +298,10 @@ impl Boundaries {
         s
     }
 
-    /// Does any boundary let particles in or out (a zone)? Then the
-    /// history has the flow columns.
+    /// Does any boundary let particles in or out (a zone, or a kind that
+    /// removes its crossers)? Then the history has the flow columns.
     pub fn lets_through(&self) -> bool {
-        self.kinds.iter().any(|b| b.zone().is_some())
+        self.kinds.iter().any(|b| b.zone().is_some() || b.removes())
     }
 
     /// The wall layers (fixed, glued) among the boundaries, in order.
