@@ -1408,6 +1408,100 @@ fn expand3d(run: &Run) -> Result<Vec<Row>, Fail> {
     ])
 }
 
+/// The wind tunnel (§2.7, soft_reflect side walls): the mass in the run is
+/// the setup's plus what entered less what left (M_in, M_out of the
+/// history: every particle the faces add or remove is counted), to
+/// round-off; and the bow wave disturbs the gas next to the side walls
+/// (mean |ρ/ρ0 − 1| within 0.12 cm of them at 3e-5 s, s.03) less than the
+/// reflect walls' 0.94 (the deck with reflect walls; measured 0.45 with
+/// soft_reflect).
+const TUNNEL_SIDE_REFLECT: f64 = 0.94;
+const TUNNEL_MASS_REL: f64 = 1e-12;
+
+fn tunnel(run: &Run) -> Result<Vec<Row>, Fail> {
+    let d0 = run.dump(0)?;
+    let d = run.last_dump()?;
+    let m_in = meta_num(&d, "mass_in").unwrap_or(0.0);
+    let m_out = meta_num(&d, "mass_out").unwrap_or(0.0);
+    let expect = d0.particles.total_mass() + m_in - m_out;
+    let d3 = run.dump(3)?;
+    let p = &d3.particles;
+    let band: Vec<f64> = (0..p.len())
+        .filter(|&i| {
+            let (x, y) = (p.s.x[i].x, p.s.x[i].y);
+            p.region[i] == 0 && x > 0.3 && x < 2.7 && !(0.12..=1.38).contains(&y)
+        })
+        .map(|i| (p.rho[i] / 0.01 - 1.0).abs())
+        .collect();
+    let side = band.iter().sum::<f64>() / band.len().max(1) as f64;
+    Ok(vec![
+        Row::new(
+            "mass = M0 + M_in - M_out, g",
+            d.particles.total_mass(),
+            expect,
+            "mass conserved",
+            Tol::Rel(TUNNEL_MASS_REL),
+        ),
+        Row::new(
+            "side-wall disturbance (reflect walls: 0.94)",
+            side,
+            0.0,
+            "0: no reflection",
+            Tol::Abs(0.6 * TUNNEL_SIDE_REFLECT),
+        ),
+    ])
+}
+
+/// The breaking wave (§4.6): the frozen beach stays where it was built
+/// (largest displacement of a beach particle, exactly 0), and the total
+/// energy with gravity drifts by less than a tenth of the potential energy
+/// the slug releases (Echeck in % of E is not the figure here: E is mostly
+/// the water's internal energy; measured 6 % at full size).
+const WAVE_ENERGY_FRAC: f64 = 0.1;
+
+fn wave1(run: &Run) -> Result<Vec<Row>, Fail> {
+    let d0 = run.dump(0)?;
+    let d = run.last_dump()?;
+    let beach = |dd: &LoadedDump| -> Vec<(u64, sphc::particles::Vec3)> {
+        let p = &dd.particles;
+        (0..p.len())
+            .filter(|&i| p.region[i] == 2)
+            .map(|i| (p.pnum[i], p.s.x[i]))
+            .collect()
+    };
+    let moved = beach(&d0)
+        .iter()
+        .zip(beach(&d).iter())
+        .map(|(a, b)| {
+            if a.0 == b.0 {
+                (a.1 - b.1).norm()
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(0.0f64, f64::max);
+    let e = run.column("E")?;
+    let pe = run.column("PE")?;
+    let released = pe[0] - pe.iter().cloned().fold(f64::INFINITY, f64::min);
+    let drift = e.iter().map(|x| (x - e[0]).abs()).fold(0.0, f64::max);
+    Ok(vec![
+        Row::new(
+            "beach displacement cm",
+            moved,
+            0.0,
+            "0: frozen",
+            Tol::Abs(0.0),
+        ),
+        Row::new(
+            "max |E - E0| / PE released",
+            drift / released,
+            0.0,
+            CONSERVED,
+            Tol::Abs(WAVE_ENERGY_FRAC),
+        ),
+    ])
+}
+
 /// The division run's final count against the manual's 4000: the capacity
 /// stops it there, the last divisions may not fit (3999 measured).
 const DIVISION_COUNT_REL: f64 = 0.05;
@@ -1566,6 +1660,8 @@ const DECKS: &[(&str, Check)] = &[
     ("piston", piston),
     ("periodic_wave", periodic_wave),
     ("expand3d", expand3d),
+    ("tunnel", tunnel),
+    ("wave1", wave1),
     ("eos_test", eos_test),
 ];
 const QUICK: &[&str] = &["shock", "eos_test"];

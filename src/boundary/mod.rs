@@ -147,6 +147,13 @@ pub trait BoundaryKind: Send + Sync + Debug {
     fn makes_ghosts(&self) -> bool {
         self.zone().is_none()
     }
+    /// Must its ghosts be made afresh at every evaluation? A translated
+    /// layer's sources are a band whose members change as particles move
+    /// through it (a source that moved past the band's inner edge would put
+    /// its ghost inside the domain), so the set may not be reused.
+    fn fresh_ghosts(&self) -> bool {
+        false
+    }
     /// Are particles that cross it removed (`soft_reflect`)? The events
     /// then account them as outflow.
     fn removes(&self) -> bool {
@@ -302,6 +309,12 @@ impl Boundaries {
     /// removes its crossers)? Then the history has the flow columns.
     pub fn lets_through(&self) -> bool {
         self.kinds.iter().any(|b| b.zone().is_some() || b.removes())
+    }
+
+    /// Must the ghosts (and so the neighbour lists) be made afresh at every
+    /// evaluation? (Only with a kind that asks for it: `soft_reflect`.)
+    pub fn fresh_ghosts(&self) -> bool {
+        self.kinds.iter().any(|b| b.fresh_ghosts())
     }
 
     /// The wall layers (fixed, glued) among the boundaries, in order.

@@ -29,6 +29,14 @@
 //! outflow: the history's M_out, E_out, so Echeck stays closed for what
 //! leaves). Nothing flows in: the ghost layer is never real.
 //!
+//! The band's members change as particles move through it, so the ghosts
+//! and neighbour lists are made afresh at every evaluation of a run with a
+//! soft_reflect face (a reused set would leave holes at the face and put
+//! the ghosts of particles that moved past the band's inner edge inside the
+//! domain). Between a particle's crossing and its removal at the end of the
+//! step it and the ghost of the particle one depth behind it overlap: a
+//! density blip at the face for part of one step.
+//!
 //! Not conserved: the ghosts' forces on the domain have no partner (an
 //! open boundary), so momentum and the flow work p·u·A through the face
 //! are exchanged with the outside; Echeck counts what the removed
@@ -93,6 +101,9 @@ impl BoundaryKind for SoftReflect {
         Crossing::Removed
     }
     fn removes(&self) -> bool {
+        true
+    }
+    fn fresh_ghosts(&self) -> bool {
         true
     }
 }

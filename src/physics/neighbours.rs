@@ -46,7 +46,8 @@ pub fn build(
 ) {
     timers.start(T::BuildTree);
     let n = s.len();
-    let reuse = scratch.x_ref.len() == n
+    let reuse = !boundaries.fresh_ghosts()
+        && scratch.x_ref.len() == n
         && (0..n).all(|i| {
             (s.x[i] - scratch.x_ref[i]).norm() + (s.h[i] - scratch.h_ref[i]).max(0.0)
                 <= SKIN * scratch.h_ref[i]
