@@ -1411,11 +1411,9 @@ fn expand3d(run: &Run) -> Result<Vec<Row>, Fail> {
 /// The wind tunnel (§2.7, soft_reflect side walls): the mass in the run is
 /// the setup's plus what entered less what left (M_in, M_out of the
 /// history: every particle the faces add or remove is counted), to
-/// round-off; and the bow wave disturbs the gas next to the side walls
-/// (mean |ρ/ρ0 − 1| within 0.12 cm of them at 3e-5 s, s.03) less than the
-/// reflect walls' 0.94 (the deck with reflect walls; measured 0.45 with
-/// soft_reflect).
-const TUNNEL_SIDE_REFLECT: f64 = 0.94;
+/// round-off (measured −1.4e-14 relative). The side-wall comparison with
+/// reflect walls needs a second run and is the suite's
+/// `soft_bounds::the_bow_wave_leaves_through_soft_side_walls`.
 const TUNNEL_MASS_REL: f64 = 1e-12;
 
 fn tunnel(run: &Run) -> Result<Vec<Row>, Fail> {
@@ -1424,16 +1422,6 @@ fn tunnel(run: &Run) -> Result<Vec<Row>, Fail> {
     let m_in = meta_num(&d, "mass_in").unwrap_or(0.0);
     let m_out = meta_num(&d, "mass_out").unwrap_or(0.0);
     let expect = d0.particles.total_mass() + m_in - m_out;
-    let d3 = run.dump(3)?;
-    let p = &d3.particles;
-    let band: Vec<f64> = (0..p.len())
-        .filter(|&i| {
-            let (x, y) = (p.s.x[i].x, p.s.x[i].y);
-            p.region[i] == 0 && x > 0.3 && x < 2.7 && !(0.12..=1.38).contains(&y)
-        })
-        .map(|i| (p.rho[i] / 0.01 - 1.0).abs())
-        .collect();
-    let side = band.iter().sum::<f64>() / band.len().max(1) as f64;
     Ok(vec![
         Row::new(
             "mass = M0 + M_in - M_out, g",
@@ -1442,15 +1430,13 @@ fn tunnel(run: &Run) -> Result<Vec<Row>, Fail> {
             "mass conserved",
             Tol::Rel(TUNNEL_MASS_REL),
         ),
-        Row::new(
-            "side-wall disturbance (reflect walls: 0.94)",
-            side,
-            0.0,
-            "0: no reflection",
-            Tol::Abs(0.6 * TUNNEL_SIDE_REFLECT),
-        ),
+        run.echeck_row(TUNNEL_ECHECK_PCT)?,
     ])
 }
+
+/// |Echeck| of the tunnel, percent: not closed by the soft_reflect faces'
+/// flow work (docs/physics.md; measured 0.51 %).
+const TUNNEL_ECHECK_PCT: f64 = 1.0;
 
 /// The breaking wave (§4.6): the frozen beach stays where it was built
 /// (largest displacement of a beach particle, exactly 0), and the total
