@@ -1408,6 +1408,86 @@ fn expand3d(run: &Run) -> Result<Vec<Row>, Fail> {
     ])
 }
 
+/// The wind tunnel (§2.7, soft_reflect side walls): the mass in the run is
+/// the setup's plus what entered less what left (M_in, M_out of the
+/// history: every particle the faces add or remove is counted), to
+/// round-off (measured −1.4e-14 relative). The side-wall comparison with
+/// reflect walls needs a second run and is the suite's
+/// `soft_bounds::the_bow_wave_leaves_through_soft_side_walls`.
+const TUNNEL_MASS_REL: f64 = 1e-12;
+
+fn tunnel(run: &Run) -> Result<Vec<Row>, Fail> {
+    let d0 = run.dump(0)?;
+    let d = run.last_dump()?;
+    let m_in = meta_num(&d, "mass_in").unwrap_or(0.0);
+    let m_out = meta_num(&d, "mass_out").unwrap_or(0.0);
+    let expect = d0.particles.total_mass() + m_in - m_out;
+    Ok(vec![
+        Row::new(
+            "mass = M0 + M_in - M_out, g",
+            d.particles.total_mass(),
+            expect,
+            "mass conserved",
+            Tol::Rel(TUNNEL_MASS_REL),
+        ),
+        run.echeck_row(TUNNEL_ECHECK_PCT)?,
+    ])
+}
+
+/// |Echeck| of the tunnel, percent: not closed by the soft_reflect faces'
+/// flow work (docs/physics.md; measured 0.51 %).
+const TUNNEL_ECHECK_PCT: f64 = 1.0;
+
+/// The breaking wave (§4.6): the frozen beach stays where it was built
+/// (largest displacement of a beach particle, exactly 0), and the total
+/// energy with gravity drifts by less than a tenth of the potential energy
+/// the slug releases (Echeck in % of E is not the figure here: E is mostly
+/// the water's internal energy; measured 6 % at full size).
+const WAVE_ENERGY_FRAC: f64 = 0.1;
+
+fn wave1(run: &Run) -> Result<Vec<Row>, Fail> {
+    let d0 = run.dump(0)?;
+    let d = run.last_dump()?;
+    let beach = |dd: &LoadedDump| -> Vec<(u64, sphc::particles::Vec3)> {
+        let p = &dd.particles;
+        (0..p.len())
+            .filter(|&i| p.region[i] == 2)
+            .map(|i| (p.pnum[i], p.s.x[i]))
+            .collect()
+    };
+    let moved = beach(&d0)
+        .iter()
+        .zip(beach(&d).iter())
+        .map(|(a, b)| {
+            if a.0 == b.0 {
+                (a.1 - b.1).norm()
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(0.0f64, f64::max);
+    let e = run.column("E")?;
+    let pe = run.column("PE")?;
+    let released = pe[0] - pe.iter().cloned().fold(f64::INFINITY, f64::min);
+    let drift = e.iter().map(|x| (x - e[0]).abs()).fold(0.0, f64::max);
+    Ok(vec![
+        Row::new(
+            "beach displacement cm",
+            moved,
+            0.0,
+            "0: frozen",
+            Tol::Abs(0.0),
+        ),
+        Row::new(
+            "max |E - E0| / PE released",
+            drift / released,
+            0.0,
+            CONSERVED,
+            Tol::Abs(WAVE_ENERGY_FRAC),
+        ),
+    ])
+}
+
 /// The division run's final count against the manual's 4000: the capacity
 /// stops it there, the last divisions may not fit (3999 measured).
 const DIVISION_COUNT_REL: f64 = 0.05;
@@ -1566,6 +1646,8 @@ const DECKS: &[(&str, Check)] = &[
     ("piston", piston),
     ("periodic_wave", periodic_wave),
     ("expand3d", expand3d),
+    ("tunnel", tunnel),
+    ("wave1", wave1),
     ("eos_test", eos_test),
 ];
 const QUICK: &[&str] = &["shock", "eos_test"];
