@@ -249,7 +249,7 @@ pub fn check_supported(pr: &Problem) -> Result<(), ConfigError> {
 /// What cylindrical geometry (§2.7) does not run in this version, each
 /// refused at the line that asks for it: the hydro options whose
 /// axisymmetric form is not written (their pair sums would silently be
-/// planar), strength (its hoop stress σ_θθ is later work), gravity, the
+/// planar), strength in 1D radial (2D RZ strength works), gravity, the
 /// SPH-sum probes, and any boundary or symmetry on the axis face, which is
 /// the automatic `axis` boundary.
 fn cylindrical_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, String)) {
@@ -288,8 +288,8 @@ fn cylindrical_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, Stri
                 .filter_map(|r| r.params.strength_model.as_deref()),
         )
         .any(|m| model(m) != crate::physics::strength::Model::NoStrength);
-    if strength {
-        refuse(set("cylindrical"), "strength with `cylindrical = true`: the axisymmetric strength terms (the hoop stress σ_θθ and its rate from v_r/r) are not implemented in this version of sphc; cylindrical runs are hydro only".into());
+    if strength && p.dimension != 2 {
+        refuse(set("cylindrical"), "strength with `cylindrical = true` in 1D: the radial form needs the axial deviator S_zz of plane strain as well as the hoop stress, which is not implemented in this version of sphc; strength runs in 2D (r, z) (docs/strength.md)".into());
     }
     if pr.gravity.is_some() {
         refuse(

@@ -67,6 +67,10 @@ pub fn after_step(
     if let (Some(bonds), Some(trial)) = (p.bonds.as_mut(), ev.bonds.as_ref()) {
         committed |= bonds.commit(trial);
     }
+    if let (true, Some(h)) = (p.groups.hoop, ev.hoop.as_ref()) {
+        committed |= !crate::fields::same_bits(&p.eps_p_hoop, h);
+        p.eps_p_hoop.clone_from(h);
+    }
     let reordered = zones(spec, p, &crossings, flows);
     let released = release_quiet(spec, p);
     let thawed = p.defrost(&spec.region_frozen, t);

@@ -161,6 +161,14 @@ crate::particle_store! {
             /// Divisions behind the particle (its generation).
             ndiv: u8 = 0, "1", cols [0 => col(46, "ndiv", Base, All).int(0, u8::MAX as i64)];
         }
+        // strength with `cylindrical = true` (issue 12, physics/strength/rz.rs):
+        // set at setup, read back on restart
+        hoop {
+            /// R̃₀, the ring's regularised radius at setup, cm (ε_θθ = ln(R̃/R̃₀)).
+            r_axis0: f64 = 0.0, "cm", cols [0 => col(50, "r_axis0", Restart, All)];
+            /// ε_p,θ, the ring's plastic hoop strain (committed when a step is accepted).
+            eps_p_hoop: f64 = 0.0, "1", cols [0 => col(51, "eps_p_hoop", Restart, All)];
+        }
         mobility {
             /// Mobility code: [`FREE`] (0), [`FROZEN`] (1) while frozen
             /// (§2.10): density and pressure computed, no acceleration and

@@ -179,6 +179,13 @@ pub fn consts(p: &Particles) -> Consts<'_> {
         frozen: &p.frozen,
         bonds: p.bonds.as_ref(),
         flaw: &p.weibull,
+        hoop: p
+            .groups
+            .hoop
+            .then_some(crate::physics::strength::rz::HoopState {
+                r0: &p.r_axis0,
+                eps_p: &p.eps_p_hoop,
+            }),
     }
 }
 
@@ -533,10 +540,22 @@ pub fn attach_bonds(spec: &RunSpec, p: &mut Particles) -> Result<(), RunError> {
         p.groups.weibull = true;
         p.weibull = w;
     }
+    let rz = cfg.geometry.is_cylindrical();
+    if rz && !p.groups.hoop {
+        // the rings' hoop state (physics/strength/rz.rs), unless a restart
+        // dump brought it
+        p.groups.hoop = true;
+        p.r_axis0 = crate::physics::strength::rz::setup_radii(&p.s.x, &p.s.h);
+        p.eps_p_hoop = vec![0.0; p.len()];
+    }
     if p.bonds.is_none() {
-        let b = f
-            .build_bonds(&strength_view(p), &cfg.kernel)
-            .map_err(|e| RunError::Step(e.to_string()))?;
+        let view = strength_view(p);
+        let b = if rz {
+            f.build_bonds_rz(&view, &cfg.kernel)
+        } else {
+            f.build_bonds(&view, &cfg.kernel)
+        }
+        .map_err(|e| RunError::Step(e.to_string()))?;
         p.bonds = Some(b);
     }
     strength_diagnostics(spec, p);
@@ -550,7 +569,11 @@ pub fn strength_diagnostics(spec: &RunSpec, p: &mut Particles) {
     let (Some(f), Some(b)) = (&cfg.strength, p.bonds.as_ref()) else {
         return;
     };
-    let d = f.diagnostics(&strength_view(p), b, &cfg.kernel);
+    let d = if cfg.geometry.is_cylindrical() {
+        f.diagnostics_rz(&strength_view(p), b, &cfg.kernel)
+    } else {
+        f.diagnostics(&strength_view(p), b, &cfg.kernel)
+    };
     p.groups.strength = true;
     p.eps = d.eps;
     p.stress = d.stress;

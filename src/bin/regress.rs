@@ -1188,6 +1188,38 @@ fn taylor(run: &Run) -> Result<Vec<Row>, Fail> {
     ])
 }
 
+/// taylor_rz.inp: the Taylor cylinder of taylor_cu.inp in 2D (r, z), the
+/// same measures (x the radius, y the axis) against the same experiment.
+fn taylor_rz(run: &Run) -> Result<Vec<Row>, Fail> {
+    let d = run.last_dump()?;
+    let p = &d.particles;
+    let dx = run.pr.params.dx;
+    let zmax = (0..p.len()).map(|i| p.s.x[i].y).fold(f64::MIN, f64::max);
+    let zmin = (0..p.len()).map(|i| p.s.x[i].y).fold(f64::MAX, f64::min);
+    let r_foot = (0..p.len())
+        .filter(|&i| p.s.x[i].y < zmin + 0.5 * p.s.h[i])
+        .map(|i| p.s.x[i].x)
+        .fold(0.0, f64::max);
+    let exp = "experiment (Johnson & Cook 1983)";
+    Ok(vec![
+        Row::new(
+            "final length cm (lattice extent)",
+            zmax - zmin + dx,
+            TAYLOR_LF,
+            exp,
+            Tol::Rel(TAYLOR_LF_REL),
+        ),
+        Row::new(
+            "impact-end diameter cm",
+            2.0 * r_foot + dx,
+            TAYLOR_DF,
+            exp,
+            Tol::Rel(TAYLOR_DF_REL),
+        ),
+        run.echeck_row(TAYLOR_ECHECK)?,
+    ])
+}
+
 /// Each shipped deck and what checks it; units.inp is a `read_file` library.
 /// 2D Noh with the manual's defaults: SPH's known deficit (wall heating at
 /// the centre, the viscosity compressing the converging pre-shock gas):
@@ -1559,6 +1591,7 @@ const DECKS: &[(&str, Check)] = &[
     ("flyer2d", flyer2d),
     ("tennis", tennis),
     ("taylor_cu", taylor),
+    ("taylor_rz", taylor_rz),
     ("spall", spall),
     ("ring", ring),
     ("weibull_layers", weibull_layers),

@@ -128,6 +128,9 @@ pub struct Evaluation {
     /// The per-bond trial state a bonded family (strength) proposes from the
     /// committed bonds; None while no family changes bond state.
     pub bonds: Option<crate::bonds::BondTrial>,
+    /// The rings' trial plastic hoop strain (strength with `cylindrical`,
+    /// a yielding law); None otherwise.
+    pub hoop: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -157,6 +160,8 @@ pub struct Consts<'a> {
     pub bonds: Option<&'a crate::bonds::BondStore>,
     /// Weibull flaw factors (§3.12); empty when no region has flaws.
     pub flaw: &'a [f64],
+    /// The rings' committed hoop state (strength with `cylindrical`).
+    pub hoop: Option<strength::rz::HoopState<'a>>,
 }
 
 fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &mut Timers) {
@@ -283,6 +288,7 @@ pub fn evaluate(
         rows
     };
     let mut rows = rows;
+    let mut hoop = None;
     let bonds = match (&cfg.strength, c.bonds) {
         (Some(f), Some(b)) => {
             // (timed as hydro: the force phase)
@@ -297,7 +303,14 @@ pub fn evaluate(
                 phase: &d.phase,
                 flaw: c.flaw,
             };
-            let (extra, trial) = f.evaluate(&view, &d.cs, b, &cfg.kernel);
+            let (extra, trial) = match &c.hoop {
+                Some(hs) => {
+                    let out = f.evaluate_rz(&view, &d.cs, b, &cfg.kernel, hs);
+                    hoop = out.hoop;
+                    (out.rows, out.bonds)
+                }
+                None => f.evaluate(&view, &d.cs, b, &cfg.kernel),
+            };
             for (row, x) in rows.iter_mut().zip(&extra) {
                 row.dv += x.dv;
                 row.de += x.de;
@@ -323,6 +336,7 @@ pub fn evaluate(
         derived: d,
         diag,
         bonds,
+        hoop,
     })
 }
 

@@ -304,9 +304,12 @@ fn missing_input_file() {
         &["nosuch.inp", "cannot read the input file", "expected"],
     );
     assert!(!e.contains(":0:0"), "{e}");
+    // an input.inp that cannot be read (a folder) is an error; a missing
+    // one runs the default module (cli.rs `no_input_inp_runs_the_default_module`)
+    std::fs::create_dir(d.path().join("input.inp")).unwrap();
     let e = fails(d.path(), &["b", "."]);
     has(&e, &["input.inp", "cannot read the module-run file"]);
-    only(d.path(), &[]);
+    only(d.path(), &["input.inp"]);
 }
 
 #[test]

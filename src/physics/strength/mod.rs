@@ -92,6 +92,7 @@ pub mod calibrate;
 pub mod fracture;
 pub mod model;
 pub mod pair;
+pub mod rz;
 
 use rayon::prelude::*;
 
