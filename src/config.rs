@@ -289,7 +289,7 @@ fn cylindrical_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, Stri
         )
         .any(|m| model(m) != crate::physics::strength::Model::NoStrength);
     if strength && p.dimension != 2 {
-        refuse(set("cylindrical"), "strength with `cylindrical = true` in 1D: the radial form needs the axial deviator S_zz of plane strain as well as the hoop stress, which is not implemented in this version of sphc; strength runs in 2D (r, z) (docs/strength.md)".into());
+        refuse(set("strength_model").or_else(|| set("cylindrical")), "strength with `cylindrical = true` in 1D: the radial form needs the axial deviator S_zz of plane strain as well as the hoop stress, which is not implemented in this version of sphc; strength runs in 2D (r, z) (docs/strength.md)".into());
     }
     if pr.gravity.is_some() {
         refuse(

@@ -1220,6 +1220,66 @@ fn taylor_rz(run: &Run) -> Result<Vec<Row>, Fail> {
     ])
 }
 
+/// A cylindrical run's totals of a dump: (TM, KE, TE, V) with V the
+/// axial momentum over the mass (the screen's V in RZ).
+fn rz_totals(d: &LoadedDump) -> (f64, f64, f64, f64) {
+    let p = &d.particles;
+    let (mut tm, mut ke, mut te, mut pz) = (0.0, 0.0, 0.0, 0.0);
+    for i in 0..p.len() {
+        tm += p.m[i];
+        ke += 0.5 * p.m[i] * p.s.v[i].y * p.s.v[i].y + 0.5 * p.m[i] * p.s.v[i].x * p.s.v[i].x;
+        te += p.m[i] * p.s.e[i];
+        pz += p.m[i] * p.s.v[i].y;
+    }
+    (tm, ke, te, pz.abs() / tm)
+}
+
+/// BURT (§4.4) against the manual's screen at 2 µs. Our deck's lattice
+/// has N = 964 (986) and its plate is our reading of the screen's totals
+/// (inputs/burt.inp), so these are not tight: TM within 1 % (measured
+/// +0.38 %), KE 2 % (+0.33 %), V 1 % (+0.19 %), TE 15 % (+11.3 %: the
+/// heating depends on the plate's thickness, which the screen does not fix).
+const BURT_TM_REL: f64 = 0.01;
+const BURT_KE_REL: f64 = 0.02;
+const BURT_V_REL: f64 = 0.01;
+const BURT_TE_REL: f64 = 0.15;
+/// |Echeck| %, err_tol 1e-3 (the manual's −0.21 %; measured −6.8e-3 %).
+const BURT_ECHECK: f64 = 0.21;
+
+fn burt(run: &Run) -> Result<Vec<Row>, Fail> {
+    let (tm, ke, te, v) = rz_totals(&run.last_dump()?);
+    let m = "the manual's screen at 2 µs (§4.4)";
+    Ok(vec![
+        Row::new("TM g", tm, 1.391, m, Tol::Rel(BURT_TM_REL)),
+        Row::new("KE erg", ke, 2.729e11, m, Tol::Rel(BURT_KE_REL)),
+        Row::new("TE erg", te, 8.979e9, m, Tol::Rel(BURT_TE_REL)),
+        Row::new("V cm/s", v, 5.934e5, m, Tol::Rel(BURT_V_REL)),
+        run.echeck_row(BURT_ECHECK)?,
+    ])
+}
+
+/// UDRI 4-1360 (§2.3) against the manual's step-1 line (the state at
+/// t = 0, which the deck was built from): TM, KE, V within 1 % (measured
+/// +0.05 %, +0.18 %, +0.13 %); TE within 6 % (measured −4.6 %: the 300 K
+/// internal energy, c_v of this port's material table against SPHC
+/// 12.08's); |Echeck| at 2.5 µs against the manual's −0.16 % (measured
+/// −7.9e-3 %).
+const UDRI_REL: f64 = 0.01;
+const UDRI_TE_REL: f64 = 0.06;
+const UDRI_ECHECK: f64 = 0.16;
+
+fn udri(run: &Run) -> Result<Vec<Row>, Fail> {
+    let (tm, ke, te, v) = rz_totals(&run.dump(0)?);
+    let m = "the manual's step 1 (§2.3)";
+    Ok(vec![
+        Row::new("TM g", tm, 1.659, m, Tol::Rel(UDRI_REL)),
+        Row::new("KE erg", ke, 2.770e11, m, Tol::Rel(UDRI_REL)),
+        Row::new("TE erg", te, 4.401e9, m, Tol::Rel(UDRI_TE_REL)),
+        Row::new("V cm/s", v, 5.046e5, m, Tol::Rel(UDRI_REL)),
+        run.echeck_row(UDRI_ECHECK)?,
+    ])
+}
+
 /// Each shipped deck and what checks it; units.inp is a `read_file` library.
 /// 2D Noh with the manual's defaults: SPH's known deficit (wall heating at
 /// the centre, the viscosity compressing the converging pre-shock gas):
@@ -1592,6 +1652,8 @@ const DECKS: &[(&str, Check)] = &[
     ("tennis", tennis),
     ("taylor_cu", taylor),
     ("taylor_rz", taylor_rz),
+    ("burt", burt),
+    ("udri", udri),
     ("spall", spall),
     ("ring", ring),
     ("weibull_layers", weibull_layers),

@@ -333,9 +333,15 @@ fn cylindrical_refusals_name_their_line() {
         let m = error_of(&format!("{head}{stmt}\n{GAS}{build}"));
         assert!(m.contains("t.inp:5:") && m.contains(word), "{stmt}: {m}");
     }
-    // strength: refused at `cylindrical`, saying the hoop stress is missing
-    let m = error_of(&format!("{head}strength_model = elastic\n{GAS}{build}"));
-    assert!(m.contains("t.inp:2:") && m.contains("hoop"), "{m}");
+    // strength in 1D radial: refused at `strength_model` (2D RZ strength
+    // works: tests/suite/rz_strength.rs)
+    let m = error_of(&format!(
+        "dimension = 1\ncylindrical = true\ndx = 0.1\nmax_time = 1e-9\nstrength_model = elastic\n{GAS}begin_region gas\n do_block 1\nend_region\n"
+    ));
+    assert!(
+        m.contains("t.inp:5:") && m.contains("hoop") && m.contains("1D"),
+        "{m}"
+    );
     // 3D
     let m = error_of(&format!(
         "dimension = 3\ncylindrical = true\ndx = 0.1\n{GAS}{build}"

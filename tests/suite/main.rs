@@ -55,6 +55,7 @@ mod restart_errors;
 mod restart_kill;
 mod restart_params;
 mod run_control;
+mod rz_strength;
 mod script_errors;
 mod script_fuzz;
 mod script_lang;
