@@ -133,6 +133,9 @@ pub struct Evaluation {
     /// the quiet-start correction decays with (§2.6); empty unless a
     /// yielding strength run has quiet-start corrections.
     pub strain: Vec<f64>,
+    /// The rings' trial plastic hoop strain (strength with `cylindrical`,
+    /// a yielding law); None otherwise.
+    pub hoop: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -162,6 +165,8 @@ pub struct Consts<'a> {
     pub bonds: Option<&'a crate::bonds::BondStore>,
     /// Weibull flaw factors (§3.12); empty when no region has flaws.
     pub flaw: &'a [f64],
+    /// The rings' committed hoop state (strength with `cylindrical`).
+    pub hoop: Option<strength::rz::HoopState<'a>>,
 }
 
 fn neighbours(cfg: &PhysicsConfig, s: &Evolved, scratch: &mut Scratch, timers: &mut Timers) {
@@ -289,6 +294,7 @@ pub fn evaluate(
     };
     let mut rows = rows;
     let mut strain = Vec::new();
+    let mut hoop = None;
     let bonds = match (&cfg.strength, c.bonds) {
         (Some(f), Some(b)) => {
             // (timed as hydro: the force phase)
@@ -303,13 +309,20 @@ pub fn evaluate(
                 phase: &d.phase,
                 flaw: c.flaw,
             };
-            let (extra, trial) = f.evaluate(&view, &d.cs, b, &cfg.kernel);
+            let (extra, trial) = match &c.hoop {
+                Some(hs) => {
+                    let out = f.evaluate_rz(&view, &d.cs, b, &cfg.kernel, hs);
+                    hoop = out.hoop;
+                    (out.rows, out.bonds)
+                }
+                None => f.evaluate(&view, &d.cs, b, &cfg.kernel),
+            };
             for (row, x) in rows.iter_mut().zip(&extra) {
                 row.dv += x.dv;
                 row.de += x.de;
                 row.dt = row.dt.min(x.dt);
             }
-            if f.plastic && !c.r0.is_empty() {
+            if f.quiet_decay && !c.r0.is_empty() {
                 strain = extra.iter().map(|x| x.eps).collect();
             }
             trial
@@ -333,6 +346,7 @@ pub fn evaluate(
         diag,
         bonds,
         strain,
+        hoop,
     })
 }
 
