@@ -394,6 +394,7 @@ mod tests {
             laws: vec![Some(law)],
             g_max: vec![G],
             plastic: false,
+            quiet_decay: false,
             rate_on: false,
             temp_on: false,
             fracture: Vec::new(),
