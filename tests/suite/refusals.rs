@@ -67,18 +67,13 @@ fn each_option_of_a_missing_feature_is_refused_at_its_line() {
 
 #[test]
 fn every_refusal_of_a_deck_is_reported_in_one_run() {
-    // the manual's BURT deck needs strength (here since issue 10), fracture
-    // (issue 11) and cylindrical geometry; damage stays refused (§3.13)
+    // strength with 1D radial geometry and damage (§3.13) are both refused,
+    // and both are reported by the one run
     let deck = format!(
-        "dimension = 2\ndx = 0.1\nstrength_model = elastic\ndamage = true\ncylindrical = true\n{}",
-        REGION.replace("do_block 1", "do_block 1 1")
+        "dimension = 1\ndx = 0.1\nstrength_model = elastic\ndamage = true\ncylindrical = true\n{REGION}"
     );
     let m = refusals(&deck).unwrap();
-    assert!(
-        !m.contains("t.inp:3:"),
-        "strength_model is implemented: {m}"
-    );
-    for (line, word) in [(4, "damage"), (5, "cylindrical")] {
+    for (line, word) in [(3, "strength"), (4, "damage")] {
         assert!(
             m.lines()
                 .any(|l| l.starts_with(&format!("t.inp:{line}:")) && l.contains(word)),
