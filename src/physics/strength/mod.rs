@@ -533,6 +533,26 @@ impl Strength {
             .collect()
     }
 
+    /// The bonds' trial state from one bond pass (None when no bond state
+    /// can change: elastic laws without fracture); Cartesian and RZ alike.
+    pub(super) fn bond_trial(&self, bonds: &BondStore, outs: &[BondOut]) -> Option<BondTrial> {
+        (self.plastic || self.fracture_on()).then(|| {
+            let mut t = bonds.trial();
+            if let Some(p) = t.plasticity.as_mut() {
+                for (b, o) in outs.iter().enumerate() {
+                    p.eps_p[b] = o.state.eps_p;
+                    p.yield_state[b] = o.state.eps_bar;
+                }
+            }
+            if let Some(f) = t.fracture.as_mut() {
+                for (b, o) in outs.iter().enumerate() {
+                    f.broken[b] = o.broken;
+                }
+            }
+            t
+        })
+    }
+
     /// The strength terms of every particle and the bonds' trial state
     /// (None when no bond state can change: elastic laws only).
     pub fn evaluate(
@@ -580,21 +600,7 @@ impl Strength {
                 }
             })
             .collect();
-        let trial = (self.plastic || self.fracture_on()).then(|| {
-            let mut t = bonds.trial();
-            if let Some(p) = t.plasticity.as_mut() {
-                for (b, o) in outs.iter().enumerate() {
-                    p.eps_p[b] = o.state.eps_p;
-                    p.yield_state[b] = o.state.eps_bar;
-                }
-            }
-            if let Some(f) = t.fracture.as_mut() {
-                for (b, o) in outs.iter().enumerate() {
-                    f.broken[b] = o.broken;
-                }
-            }
-            t
-        });
+        let trial = self.bond_trial(bonds, &outs);
         (rows, trial)
     }
 

@@ -306,21 +306,7 @@ impl Strength {
                 (row, x, ep)
             })
             .collect();
-        let trial = (self.plastic || self.fracture_on()).then(|| {
-            let mut t = bonds.trial();
-            if let Some(p) = t.plasticity.as_mut() {
-                for (b, o) in outs.iter().enumerate() {
-                    p.eps_p[b] = o.state.eps_p;
-                    p.yield_state[b] = o.state.eps_bar;
-                }
-            }
-            if let Some(f) = t.fracture.as_mut() {
-                for (b, o) in outs.iter().enumerate() {
-                    f.broken[b] = o.broken;
-                }
-            }
-            t
-        });
+        let trial = self.bond_trial(bonds, &outs);
         RzEvaluation {
             rows: per.iter().map(|p| p.0).collect(),
             bonds: trial,
