@@ -48,28 +48,34 @@ fn main() {
         ..Default::default()
     };
     let path = dir.join("s.00");
-    println!("| N | threads | write s (of which columns gathered) | MB | read s |");
-    println!("|---|---|---|---|---|");
+    println!(
+        "| N | threads | write s (of which columns gathered) | formatting alone s | MB | read s |"
+    );
+    println!("|---|---|---|---|---|---|");
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        let (gather, write, read) = pool.install(|| {
+        let (gather, write, format, read) = pool.install(|| {
             let t0 = Instant::now();
             let table = sphc::dump::to_table(&p, &opts, Vec::new()).unwrap();
             let gather = t0.elapsed().as_secs_f64();
             sphc::fsutil::write_atomic(&path, |w| sphc::cdat::write_table(w, &table)).unwrap();
             let write = t0.elapsed().as_secs_f64();
+            // the same rows into a sink: the text alone, no file system
+            let t2 = Instant::now();
+            sphc::cdat::write_table(&mut std::io::sink(), &table).unwrap();
+            let format = t2.elapsed().as_secs_f64();
             let t1 = Instant::now();
             let back = sphc::dump::read_dump(&path).unwrap();
             let read = t1.elapsed().as_secs_f64();
             assert_eq!(back.particles.len(), p.len());
-            (gather, write, read)
+            (gather, write, format, read)
         });
         let mb = std::fs::metadata(&path).unwrap().len() as f64 / 1e6;
         println!(
-            "| {} | {threads} | {write:.3} ({gather:.3}) | {mb:.1} | {read:.3} |",
+            "| {} | {threads} | {write:.3} ({gather:.3}) | {format:.3} | {mb:.1} | {read:.3} |",
             p.len()
         );
     }
