@@ -767,7 +767,10 @@ mod tests {
         assert_eq!(format_f64(1e16), "1e16");
         assert_eq!(format_f64(1e-5), "0.00001");
         // exactly half-way between two 17-digit candidates: the upper one
-        assert_eq!(format_f64(25162075611.0 + 61.0 / 128.0), "25162075611.476563");
+        assert_eq!(
+            format_f64(25162075611.0 + 61.0 / 128.0),
+            "25162075611.476563"
+        );
     }
 
     /// The fast writer gives the standard library's bytes for every kind of

@@ -64,6 +64,12 @@ const LEAVES_PER_TASK: usize = 32;
 /// not depend on it at all: see [`build_range`]).
 const PARALLEL_SPLIT: usize = 4096;
 
+/// Slots per work item when one node's box or partition is computed in
+/// parallel (nodes of at least twice this many, i.e. the top levels, where
+/// the children's parallel builds have not started yet). Fixed, and the
+/// partition is a stable counting sort, so the result is the serial one.
+const PARTITION_CHUNK: usize = 1 << 15;
+
 /// The pair rule of the module header; the single definition that the tree
 /// and the brute-force reference both use.
 #[inline]
@@ -400,8 +406,10 @@ fn build_nodes(
     parallel_split: usize,
 ) -> (Vec<Node>, Vec<u32>, Vec<[f64; 4]>) {
     let n = perm.len();
-    let mut scratch_packed = packed.clone();
-    let mut scratch_perm = perm.clone();
+    // Scratch is written before it is read (zeroed pages cost nothing until
+    // touched, where a clone copies).
+    let mut scratch_packed = vec![[0.0; 4]; n];
+    let mut scratch_perm = vec![0u32; n];
     let mut codes = vec![0u8; n];
     let slices = Slices {
         packed: &mut packed,
@@ -579,18 +587,19 @@ impl<'a> Slices<'a> {
         }
     }
 
-    /// A node over slots `start..end` with its tight box and max h.
+    /// A node over slots `start..end` with its tight box and max h (min and
+    /// max are exact, so a parallel reduction over chunks gives the same
+    /// box).
     fn make_node(&self, start: usize, end: usize) -> Node {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        let mut hmax = f64::NEG_INFINITY;
-        for p in &self.packed[start..end] {
-            for a in 0..3 {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-            hmax = hmax.max(p[3]);
-        }
+        let slots = &self.packed[start..end];
+        let (lo, hi, hmax) = if slots.len() >= 2 * PARTITION_CHUNK {
+            slots
+                .par_chunks(PARTITION_CHUNK)
+                .map(node_box)
+                .reduce(empty_box, merge_box)
+        } else {
+            node_box(slots)
+        };
         Node {
             lo,
             hi,
@@ -605,17 +614,16 @@ impl<'a> Slices<'a> {
     /// Stable counting sort of slots `start..end` into the 2^dim children
     /// around `mid`; returns the child counts in Morton order.
     fn partition(&mut self, dim: usize, start: usize, end: usize, mid: &[f64; 3]) -> [usize; 8] {
+        if end - start >= 2 * PARTITION_CHUNK {
+            return self.partition_chunked(dim, start, end, mid, PARTITION_CHUNK);
+        }
         let mut counts = [0usize; 8];
         let packed = &mut self.packed[start..end];
         let perm = &mut self.perm[start..end];
         let codes = &mut self.codes[start..end];
         for (c, p) in codes.iter_mut().zip(packed.iter()) {
-            let mut code = 0u8;
-            for a in 0..dim {
-                code |= u8::from(p[a] >= mid[a]) << a;
-            }
-            *c = code;
-            counts[code as usize] += 1;
+            *c = child_code(dim, p, mid);
+            counts[*c as usize] += 1;
         }
         let mut offset = [0usize; 8];
         for k in 1..8 {
@@ -633,6 +641,124 @@ impl<'a> Slices<'a> {
         perm.copy_from_slice(sq);
         counts
     }
+
+    /// [`Slices::partition`] in parallel over chunks of `chunk` slots: each
+    /// chunk codes and counts its slots, the destination of (child k,
+    /// chunk c) is child k's start plus the counts of k in the chunks
+    /// before c, and each chunk scatters into its own disjoint pieces. The
+    /// order within a child is the slots' order, as in the serial sort.
+    fn partition_chunked(
+        &mut self,
+        dim: usize,
+        start: usize,
+        end: usize,
+        mid: &[f64; 3],
+        chunk: usize,
+    ) -> [usize; 8] {
+        let packed = &mut self.packed[start..end];
+        let perm = &mut self.perm[start..end];
+        let codes = &mut self.codes[start..end];
+        let chunk_counts: Vec<[usize; 8]> = codes
+            .par_chunks_mut(chunk)
+            .zip(packed.par_chunks(chunk))
+            .map(|(cs, ps)| {
+                let mut counts = [0usize; 8];
+                for (c, p) in cs.iter_mut().zip(ps) {
+                    *c = child_code(dim, p, mid);
+                    counts[*c as usize] += 1;
+                }
+                counts
+            })
+            .collect();
+        let mut counts = [0usize; 8];
+        for cc in &chunk_counts {
+            for k in 0..8 {
+                counts[k] += cc[k];
+            }
+        }
+        // Cut the scratch arrays into the (child, chunk) pieces, child-major.
+        let n_chunks = chunk_counts.len();
+        let mut pieces: Vec<Vec<ChildPiece>> =
+            (0..n_chunks).map(|_| Vec::with_capacity(8)).collect();
+        let mut sp = &mut self.scratch_packed[start..end];
+        let mut sq = &mut self.scratch_perm[start..end];
+        for k in 0..8 {
+            for (c, cc) in chunk_counts.iter().enumerate() {
+                let (a, rest_p) = std::mem::take(&mut sp).split_at_mut(cc[k]);
+                let (b, rest_q) = std::mem::take(&mut sq).split_at_mut(cc[k]);
+                sp = rest_p;
+                sq = rest_q;
+                pieces[c].push((a, b));
+            }
+        }
+        pieces
+            .into_par_iter()
+            .zip(codes.par_chunks(chunk))
+            .zip(packed.par_chunks(chunk).zip(perm.par_chunks(chunk)))
+            .for_each(|((mut dest, cs), (ps, qs))| {
+                let mut fill = [0usize; 8];
+                for ((&c, p), q) in cs.iter().zip(ps).zip(qs) {
+                    let k = c as usize;
+                    dest[k].0[fill[k]] = *p;
+                    dest[k].1[fill[k]] = *q;
+                    fill[k] += 1;
+                }
+            });
+        let sp = &self.scratch_packed[start..end];
+        let sq = &self.scratch_perm[start..end];
+        packed
+            .par_chunks_mut(chunk)
+            .zip(sp.par_chunks(chunk))
+            .for_each(|(d, s)| d.copy_from_slice(s));
+        perm.par_chunks_mut(chunk)
+            .zip(sq.par_chunks(chunk))
+            .for_each(|(d, s)| d.copy_from_slice(s));
+        counts
+    }
+}
+
+/// The child (Morton code) of a packed point around `mid`.
+#[inline]
+fn child_code(dim: usize, p: &[f64; 4], mid: &[f64; 3]) -> u8 {
+    let mut code = 0u8;
+    for a in 0..dim {
+        code |= u8::from(p[a] >= mid[a]) << a;
+    }
+    code
+}
+
+type NodeBox = ([f64; 3], [f64; 3], f64);
+
+/// One chunk's destination for one child: its packed points and indices.
+type ChildPiece<'a> = (&'a mut [[f64; 4]], &'a mut [u32]);
+
+fn empty_box() -> NodeBox {
+    (
+        [f64::INFINITY; 3],
+        [f64::NEG_INFINITY; 3],
+        f64::NEG_INFINITY,
+    )
+}
+
+/// The tight box and largest h of some packed points.
+fn node_box(slots: &[[f64; 4]]) -> NodeBox {
+    let (mut lo, mut hi, mut hmax) = empty_box();
+    for p in slots {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+        hmax = hmax.max(p[3]);
+    }
+    (lo, hi, hmax)
+}
+
+fn merge_box(a: NodeBox, b: NodeBox) -> NodeBox {
+    (
+        std::array::from_fn(|k| a.0[k].min(b.0[k])),
+        std::array::from_fn(|k| a.1[k].max(b.1[k])),
+        a.2.max(b.2),
+    )
 }
 
 /// Neighbour lists of the first `n_query` particles (the real ones), each
@@ -775,6 +901,56 @@ mod tests {
             stack.extend((nd.first_child..nd.first_child + nd.n_child).rev());
         }
         out
+    }
+
+    /// The chunked (parallel) partition is the serial stable counting sort:
+    /// same slots, same counts, for chunk sizes that divide the range and
+    /// that do not, on clustered points with repeats.
+    #[test]
+    fn chunked_partition_is_the_serial_sort() {
+        let mut state = 777u64;
+        let mut unit = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for dim in 1..=3 {
+            let n = 3001;
+            let packed: Vec<[f64; 4]> = (0..n)
+                .map(|k| {
+                    let mut p = [0.0; 4];
+                    for c in p.iter_mut().take(dim) {
+                        *c = if k % 5 == 0 { 0.5 } else { unit() };
+                    }
+                    p[3] = unit();
+                    p
+                })
+                .collect();
+            let mid = [0.5, 0.4, 0.6];
+            let run = |chunk: Option<usize>| {
+                let mut pk = packed.clone();
+                let mut pm: Vec<u32> = (0..n as u32).collect();
+                let (mut sp, mut sq, mut cs) = (vec![[0.0; 4]; n], vec![0u32; n], vec![0u8; n]);
+                let mut s = Slices {
+                    packed: &mut pk,
+                    perm: &mut pm,
+                    scratch_packed: &mut sp,
+                    scratch_perm: &mut sq,
+                    codes: &mut cs,
+                };
+                let counts = match chunk {
+                    None => s.partition(dim, 10, n - 10, &mid),
+                    Some(c) => s.partition_chunked(dim, 10, n - 10, &mid, c),
+                };
+                let boxed = s.make_node(10, n - 10);
+                (counts, pk, pm, boxed.lo, boxed.hi, boxed.hmax)
+            };
+            let serial = run(None);
+            for chunk in [1, 7, 256, 2981, 5000] {
+                assert!(run(Some(chunk)) == serial, "{dim}D chunk {chunk}");
+            }
+        }
     }
 
     /// The parallel split gives the serial build's tree (same slots, same
