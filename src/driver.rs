@@ -36,6 +36,10 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<Ending, DriverError> {
     if inv.mode == Mode::Plot {
         return plot_command(inv, opts).map(|()| Ending::Finished);
     }
+    // in an MPI run rank 0 alone speaks (docs/mpi.md)
+    let opts = Options {
+        quiet: opts.quiet || !crate::parallel::is_root(),
+    };
     if inv.mode == Mode::Restart {
         let screen = if opts.quiet {
             ScreenMode::Quiet
@@ -64,7 +68,7 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<Ending, DriverError> {
             crate::modules::load_module_run(&dir.join("input.inp"), inputs.as_deref())?
         }
     };
-    if problem.print_eos_table {
+    if problem.print_eos_table && crate::parallel::is_root() {
         let mut out = std::io::stdout().lock();
         problem
             .materials
@@ -78,7 +82,7 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<Ending, DriverError> {
         (false, Mode::Debug) => ScreenMode::EveryStep,
         (false, _) => ScreenMode::Normal,
     };
-    for w in &problem.warnings {
+    for w in problem.warnings.iter().filter(|_| crate::parallel::is_root()) {
         eprintln!("{}: warning: {}", w.span, w.message);
     }
     let setup_only = inv.mode == Mode::Setup;
@@ -141,6 +145,10 @@ fn data_dir(inv: &Invocation, pr: &Problem) -> Result<PathBuf, DriverError> {
         (None, "") => PathBuf::from("."),
         (None, p) => PathBuf::from(p),
     };
+    if !crate::parallel::is_root() {
+        // rank 0 makes and checks the folder; the others never write there
+        return Ok(dir);
+    }
     let named_here = inv.path.is_some() && inv.input.is_some();
     if named_here && dir.symlink_metadata().is_err() {
         match std::fs::create_dir(&dir) {

@@ -2,6 +2,9 @@
 //! disk never leaves a half-written `s.##` in place of a good one) and synced
 //! appends for the history file (manual §2.2).
 //!
+//! In an MPI run (docs/mpi.md) only rank 0 writes: on the other ranks these
+//! helpers do nothing and succeed.
+//!
 //! Temporary files are created with create-new semantics (`O_CREAT|O_EXCL`),
 //! which never follow a symbolic link: whatever is planted under a temporary
 //! name, sphc writes only the file it has just created in the data folder.
@@ -79,6 +82,10 @@ pub fn write_replace<E>(
 where
     E: Into<Box<dyn std::error::Error + Send + Sync>>,
 {
+    // in an MPI run rank 0 alone writes (every rank holds the same state)
+    if !crate::parallel::is_root() {
+        return Ok(());
+    }
     let tmp = temp_path(path);
     let file = create_new(&tmp).map_err(|source| IoError::Create {
         path: path.to_path_buf(),
@@ -170,6 +177,9 @@ pub fn append_line_synced(path: &Path, line: &str) -> Result<(), IoError> {
         !line.trim_end_matches('\n').contains('\n'),
         "append_line_synced takes one line"
     );
+    if !crate::parallel::is_root() {
+        return Ok(());
+    }
     let mut file = OpenOptions::new()
         .create(true)
         .append(true)
@@ -195,6 +205,9 @@ pub fn append_line_synced(path: &Path, line: &str) -> Result<(), IoError> {
 /// Whether a file can be created in `dir` (created new, never through a
 /// planted link, and removed at once).
 pub fn write_probe(dir: &Path) -> std::io::Result<()> {
+    if !crate::parallel::is_root() {
+        return Ok(());
+    }
     let probe = dir.join(format!(".sphc-write-test.{}", std::process::id()));
     let _ = std::fs::remove_file(&probe);
     std::fs::OpenOptions::new()

@@ -20,6 +20,7 @@ pub mod lock;
 pub mod materials;
 pub mod modules;
 pub mod output;
+pub mod parallel;
 pub mod par;
 pub mod params;
 pub mod paramspec;

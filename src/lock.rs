@@ -106,6 +106,13 @@ fn next_id() -> u64 {
 
 /// Lock `dir` for one run (see the module comment).
 pub fn acquire(dir: &Path) -> Result<DirLock, LockError> {
+    if !crate::parallel::is_root() {
+        // rank 0 holds the lock of an MPI run; the others hold nothing
+        return Ok(DirLock {
+            path: PathBuf::new(),
+            contents: String::new(),
+        });
+    }
     let path = dir.join(LOCK_NAME);
     let fail = |msg: String| LockError {
         dir: dir.to_path_buf(),

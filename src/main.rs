@@ -23,33 +23,72 @@ struct Args {
 /// stopped by an error), 2 a wrong command line, 3 stopped by max_steps
 /// before max_time.
 fn main() {
+    // under the feature `mpi` MPI starts first (docs/mpi.md); the universe
+    // finalises it when `run` has returned
+    #[cfg(feature = "mpi")]
+    let universe = match sphc::parallel::ranks::init() {
+        Ok(u) => u,
+        Err(e) => {
+            eprintln!("sphc: cannot start MPI: {e}");
+            std::process::exit(sphc::health::EXIT_ERROR);
+        }
+    };
+    let code = run();
+    #[cfg(feature = "mpi")]
+    {
+        if code == sphc::health::EXIT_ERROR && sphc::parallel::size() > 1 {
+            // a rank that failed alone (rank 0's files) would leave the
+            // others waiting in a collective, and MPI_Finalize waits for
+            // them: rank 0 (which has said why) stops the whole run; another
+            // rank leaves rank 0 a moment to say it, then exits without
+            // finalising, which makes mpirun end the run
+            if sphc::parallel::is_root() {
+                sphc::parallel::ranks::abort(code);
+            }
+            std::thread::sleep(std::time::Duration::from_secs(1));
+            std::process::exit(code);
+        }
+        drop(universe);
+    }
+    std::process::exit(code);
+}
+
+/// The invocation; its exit code.
+fn run() -> i32 {
     use sphc::health::{Ending, EXIT_ERROR, EXIT_USAGE};
     let args = Args::parse();
+    let root = sphc::parallel::is_root();
     if let Some(n) = args.threads {
         if let Err(e) = rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
         {
             eprintln!("sphc: cannot start {n} threads: {e}");
-            std::process::exit(EXIT_USAGE);
+            return EXIT_USAGE;
         }
     }
     let inv = match sphc::cli::parse(&args.words) {
         Ok(inv) => inv,
         Err(e) => {
-            eprintln!("sphc: {e}");
-            std::process::exit(EXIT_USAGE);
+            if root {
+                eprintln!("sphc: {e}");
+            }
+            return EXIT_USAGE;
         }
     };
     match sphc::driver::execute(&inv, sphc::driver::Options { quiet: args.quiet }) {
-        Ok(Ending::Finished) => {}
+        Ok(Ending::Finished) => 0,
         Ok(e @ Ending::MaxSteps) => {
-            eprintln!("sphc: the run stopped at max_steps before max_time: it is not finished (status_final.txt: ending = \"max_steps\"); continue it with `sphc r`");
-            std::process::exit(e.exit_code());
+            if root {
+                eprintln!("sphc: the run stopped at max_steps before max_time: it is not finished (status_final.txt: ending = \"max_steps\"); continue it with `sphc r`");
+            }
+            e.exit_code()
         }
         Err(e) => {
-            eprintln!("sphc: error: {e}");
-            std::process::exit(EXIT_ERROR);
+            if root {
+                eprintln!("sphc: error: {e}");
+            }
+            EXIT_ERROR
         }
     }
 }

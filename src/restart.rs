@@ -411,7 +411,7 @@ fn restart_in_pool(inv: &Invocation, screen: ScreenMode) -> Result<Ending, Drive
     let rs = dump::read_dump(&rs_path)?;
     let s00 = dump::read_dump(&s00_path)?;
     for (d, p) in [(&rs, &rs_path), (&s00, &s00_path)] {
-        if let Some(w) = version_warning(d, p) {
+        if let Some(w) = version_warning(d, p).filter(|_| crate::parallel::is_root()) {
             eprintln!("sphc: warning: {w}");
         }
     }

@@ -56,7 +56,7 @@ impl System for Rhs<'_> {
     fn rates(&mut self, t: f64, y: &Evolved) -> Result<Evaluation, PhysicsError> {
         self.timers.evaluations += 1;
         let r = evaluate(self.cfg, self.c, t, y, self.scratch, self.timers);
-        if let Some(part) = self.debug {
+        if let Some(part) = self.debug.filter(|_| crate::parallel::is_root()) {
             trace(t, y, self.c.pnum, part, &r);
         }
         self.timers.start(T::Step);

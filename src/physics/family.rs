@@ -20,6 +20,7 @@
 use rayon::prelude::*;
 
 use crate::fields::MIN_CHUNK;
+use crate::parallel::Split;
 use crate::particles::{Derived, Evolved, Vec3};
 
 use super::geometry::Geometry;
@@ -157,11 +158,14 @@ impl<F: Family> Family for &F {
 
 /// The fused neighbour loop: every real particle gathers the pair terms of
 /// family `fam` over its neighbours in index order (no scatter, so the
-/// result does not depend on the number of threads), then its row.
+/// result does not depend on the number of threads), then its row. In an
+/// MPI run each rank computes the rows of its share of the particles and
+/// the gather gives every rank every row (`crate::parallel`).
 pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Vec<Row> {
     let sides = fam.sides(ctx);
-    let n = ctx.nb.n;
-    (0..n)
+    let split = Split::of(ctx.nb.n, |i| ctx.nb.candidates(i));
+    let mine = split
+        .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
         .map(|i| {
@@ -173,5 +177,6 @@ pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Vec<Row> {
             fam.finish(i, &sum, ctx, &mut row);
             row
         })
-        .collect()
+        .collect();
+    split.gather(mine)
 }

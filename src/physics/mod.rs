@@ -14,6 +14,7 @@
 //! contract and the fused loop), `hydro/` (the hydro family and its pure
 //! pair functions).
 
+pub mod exchange;
 pub mod family;
 pub mod geometry;
 pub mod gravity;
@@ -28,6 +29,7 @@ use rayon::prelude::*;
 use crate::boundary::Boundaries;
 use crate::eos::Eos;
 use crate::kernel::KernelChoice;
+use crate::parallel::Split;
 use crate::particles::{Derived, Evolved, Rates, Vec3};
 use crate::timers::{Phase as T, Timers};
 
@@ -182,7 +184,10 @@ fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -
     if cfg.geometry.is_cylindrical() {
         return sum_density_rz(m, s, &nb);
     }
-    (0..s.len())
+    // each rank sums its share; the gather gives every rank every density
+    let split = Split::of(s.len(), |i| nb.candidates(i));
+    let mine = split
+        .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
         .map(|i| {
@@ -192,7 +197,8 @@ fn sum_density(cfg: &PhysicsConfig, m: &[f64], s: &Evolved, scratch: &Scratch) -
             });
             sum
         })
-        .collect()
+        .collect();
+    split.gather(mine)
 }
 
 /// The cylindrical density (geometry.rs): the planar sum of the planar
@@ -201,7 +207,9 @@ fn sum_density_rz(m: &[f64], s: &Evolved, nb: &Neighbourhood) -> Vec<f64> {
     let mu: Vec<f64> = (0..s.len())
         .map(|i| geometry::planar_mass(m[i], s.x[i].x, s.h[i]))
         .collect();
-    (0..s.len())
+    let split = Split::of(s.len(), |i| nb.candidates(i));
+    let mine = split
+        .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
         .map(|i| {
@@ -211,7 +219,8 @@ fn sum_density_rz(m: &[f64], s: &Evolved, nb: &Neighbourhood) -> Vec<f64> {
             });
             sum
         })
-        .collect()
+        .collect();
+    split.gather(mine)
 }
 
 /// The densities the run would see for state `s` (sum of masses, or the

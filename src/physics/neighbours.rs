@@ -117,6 +117,12 @@ impl<'a> Neighbourhood<'a> {
         }
     }
 
+    /// The number of candidate neighbours of real particle i (the work of
+    /// its sums: the ranks of an MPI run share the particles by it).
+    pub fn candidates(&self, i: usize) -> usize {
+        self.nl.of(i).len()
+    }
+
     /// Entries of the combined arrays (reals then ghosts).
     pub fn len(&self) -> usize {
         self.pos.len()
