@@ -82,7 +82,11 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<Ending, DriverError> {
         (false, Mode::Debug) => ScreenMode::EveryStep,
         (false, _) => ScreenMode::Normal,
     };
-    for w in problem.warnings.iter().filter(|_| crate::parallel::is_root()) {
+    for w in problem
+        .warnings
+        .iter()
+        .filter(|_| crate::parallel::is_root())
+    {
         eprintln!("{}: warning: {}", w.span, w.message);
     }
     let setup_only = inv.mode == Mode::Setup;

@@ -33,6 +33,10 @@ fn main() {
             std::process::exit(sphc::health::EXIT_ERROR);
         }
     };
+    #[cfg(feature = "mpi")]
+    if sphc::parallel::is_root() && sphc::parallel::size() > 1 {
+        eprintln!("sphc: MPI run on {} ranks", sphc::parallel::size());
+    }
     let code = run();
     #[cfg(feature = "mpi")]
     {

@@ -78,5 +78,4 @@ mod tests {
         assert_eq!(back.visc_j, row.visc_j);
         assert_eq!(back.dv.y.to_bits(), (-0.0f64).to_bits());
     }
-
 }
