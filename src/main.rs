@@ -60,8 +60,17 @@ fn main() {
 /// The invocation; its exit code.
 fn run() -> i32 {
     use sphc::health::{Ending, EXIT_ERROR, EXIT_USAGE};
-    let args = Args::parse();
     let root = sphc::parallel::is_root();
+    // clap's own exit (help, version, a wrong option) would skip MPI_Finalize
+    let args = match Args::try_parse() {
+        Ok(a) => a,
+        Err(e) => {
+            if root {
+                let _ = e.print();
+            }
+            return e.exit_code();
+        }
+    };
     if let Some(n) = args.threads {
         if let Err(e) = rayon::ThreadPoolBuilder::new()
             .num_threads(n)

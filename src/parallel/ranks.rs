@@ -61,11 +61,6 @@ pub fn abort(code: i32) -> ! {
     SimpleCommunicator::world().abort(code)
 }
 
-/// Wait until every rank is here.
-pub fn barrier() {
-    SimpleCommunicator::world().barrier();
-}
-
 fn count(x: usize) -> Count {
     // a rank's particle count fits: stage (a) holds every particle on every
     // rank, and 2^31 particles are far beyond one node's memory
