@@ -114,10 +114,12 @@ mkdir -p "$work/kill-n2"
 mpi 2 i "$work/kill.inp" "$work/kill-n2" >/dev/null 2>&1 &
 launcher=$!
 victim=""
-for _ in $(seq 1 600); do
+for _ in $(seq 1 1800); do
     if [ -e "$work/kill-n2/s.03.par" ]; then
-        for p in $(pgrep -f "$PAR" || true); do
-            if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then victim=$p; fi
+        # the process of rank 1 (Open MPI puts the rank in its environment)
+        for d in /proc/[0-9]*; do
+            tr '\0' ' ' <"$d/cmdline" 2>/dev/null | grep -q "^$PAR " || continue
+            if tr '\0' '\n' <"$d/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then victim=${d#/proc/}; fi
         done
         break
     fi
