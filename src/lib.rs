@@ -21,6 +21,7 @@ pub mod materials;
 pub mod modules;
 pub mod output;
 pub mod par;
+pub mod parallel;
 pub mod params;
 pub mod paramspec;
 pub mod particles;
