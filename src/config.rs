@@ -1137,6 +1137,12 @@ fn strength_options_without_effect(pr: &Problem) -> Vec<(String, Option<Span>)> 
             set("quiet_decay"),
         ));
     }
+    if p.yield_ensemble && !any(&|m| m.yields()) {
+        out.push((
+            "`yield_ensemble` has no effect: it is the yield rule of the bonds of a yielding strength law, and no region has one".to_string(),
+            set("yield_ensemble"),
+        ));
+    }
     if p.fracture && !any(&|m| m != Model::NoStrength) {
         out.push((
             "`fracture` has no effect: it breaks the bonds of a strength model (\"Strength must be enabled for the fracture model to work\", §3.11), and no region has one: set `strength_model`".to_string(),
@@ -1415,5 +1421,6 @@ fn strength_from_problem(pr: &Problem) -> Result<Option<crate::physics::Strength
         laws,
         g_max,
         mirrors: Vec::new(),
+        ensemble: p.yield_ensemble,
     }))
 }

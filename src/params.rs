@@ -90,6 +90,7 @@ crate::param_table! {
     eos_test: bool = false, Kind::Bool, "", [None, None], "§3.6", "EOS test mode: one step over a block of varying density and temperature.";
     strength_model: String = "no_strength", Kind::Choice(STRENGTH_MODELS), "", [None, None], "§3.7", "Global strength model (also used between regions).";
     hsr_mult: f64 = 1.0, Kind::Real, "", [NONNEG, UNIT_MAX], "§3.7", "Yield increase of high_str_rate (0 = elas_str_hard).";
+    yield_ensemble: bool = false, Kind::Bool, "", [None, None], "§3.8", "The bonds of a particle yield together (sphc extension): a radial return of the particle's bond stress, the virial of its bonds, to the von Mises surface Y at the particle's equivalent plastic strain and rate; a bond takes the smaller of its ends' factors. false: each pair yields on its own at c_d Y (the manual). docs/strength.md.";
     fracture: bool = false, Kind::Bool, "", [None, None], "§3.11", "Strain-to-fracture model.";
     slip_regions: f64 = 0.0, Kind::Real, "", [NONNEG, UNIT_MAX], "§3.7", "Tension multiplier between different regions.";
     damage: bool = false, Kind::Bool, "", [None, None], "§3.13", "Damage model (inactive since SPHC 8.84).";

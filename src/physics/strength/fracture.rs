@@ -430,6 +430,7 @@ mod tests {
             flaws: Vec::new(),
             seed: 1,
             mirrors: Vec::new(),
+            ensemble: false,
         };
         (f, vec![Vec3::zeros(), Vec3::new(r, 0.0, 0.0)])
     }

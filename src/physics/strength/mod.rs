@@ -90,6 +90,7 @@
 
 pub mod calibrate;
 pub mod debris;
+pub mod ensemble;
 pub mod fracture;
 pub mod model;
 pub mod pair;
@@ -142,6 +143,9 @@ pub struct Strength {
     /// its mirror plane (axis, coordinate), None if it is not a mirror.
     /// Empty: no mirror bonds.
     pub mirrors: Vec<Option<(usize, f64)>>,
+    /// The bonds of a particle yield together (`yield_ensemble`,
+    /// `ensemble.rs`) instead of each pair on its own (§3.8).
+    pub ensemble: bool,
 }
 
 /// The particle state a strength pass reads (reals only).
@@ -510,7 +514,11 @@ impl Strength {
                     };
                     &scaled
                 };
-                let out = pair::pair_stress(&self.cal, law, c, state, &strain);
+                let out = if self.ensemble {
+                    pair::pair_elastic(&self.cal, law, c, state, &strain)
+                } else {
+                    pair::pair_stress(&self.cal, law, c, state, &strain)
+                };
                 let breaks = self.fractures(v.region[i], v.region[j])
                     && fracture::bond_breaks(
                         r,
@@ -532,6 +540,22 @@ impl Strength {
                 }
             })
             .collect()
+    }
+
+    /// Pass 2 of a Cartesian run: the bond pass, and with `yield_ensemble`
+    /// the particle-level return on its elastic trials.
+    fn stress_points(
+        &self,
+        v: &View,
+        bonds: &BondStore,
+        theta: &[f64],
+        kernel: &KernelChoice,
+    ) -> Vec<BondOut> {
+        let mut outs = self.bond_pass(v, bonds, theta, kernel);
+        if self.ensemble && self.plastic {
+            self.ensemble_return(v, bonds, &mut outs, kernel, None);
+        }
+        outs
     }
 
     /// The bonds' trial state from one bond pass (None when no bond state
@@ -564,7 +588,7 @@ impl Strength {
         kernel: &KernelChoice,
     ) -> (Vec<StrengthRow>, Option<BondTrial>) {
         let theta = self.dilatation(v, bonds, kernel);
-        let outs = self.bond_pass(v, bonds, &theta, kernel);
+        let outs = self.stress_points(v, bonds, &theta, kernel);
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let rows = (0..v.x.len())
             .into_par_iter()
@@ -608,7 +632,7 @@ impl Strength {
     /// The dump diagnostics of the committed state.
     pub fn diagnostics(&self, v: &View, bonds: &BondStore, kernel: &KernelChoice) -> Diagnostics {
         let theta = self.dilatation(v, bonds, kernel);
-        let outs = self.bond_pass(v, bonds, &theta, kernel);
+        let outs = self.stress_points(v, bonds, &theta, kernel);
         let plast = bonds.state().plasticity.as_ref();
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let n = v.x.len();

@@ -149,6 +149,29 @@ pub fn pair_stress(
     out
 }
 
+/// The pair's elastic trial from its committed state, without the per-pair
+/// yield (the trial of the particle-level return, `ensemble.rs`); tension
+/// scaled by the law's multiplier.
+pub fn pair_elastic(
+    cal: &Calibration,
+    law: &PairLaw,
+    stiff: f64,
+    st: PairState,
+    x: &PairStrain,
+) -> PairStress {
+    let e = x.s - cal.beta * x.theta;
+    let mut tau = stiff * cal.k * law.g * (e - st.eps_p);
+    if tau > 0.0 {
+        tau *= law.tension;
+    }
+    PairStress {
+        tau,
+        state: st,
+        e_el: e - st.eps_p,
+        y: f64::INFINITY,
+    }
+}
+
 /// The pair's force and work factors: `f` with dv_i = m_j f n_ij and
 /// dv_j = −m_i f n_ij; `q` with de_i = −m_j q and de_j = −m_i q.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -378,7 +401,13 @@ mod tests {
     /// virial of the bond forces) against Y(ε̄) of the continuum at the
     /// equivalent plastic strain ε̄ of the path. Returns (ε̄, σ_vm/Y) at the
     /// strains `at`.
-    fn lattice_flow_ratio(law: &PairLaw, uniaxial_stress: bool, at: &[f64]) -> Vec<(f64, f64)> {
+    fn lattice_flow_ratio(
+        law: &PairLaw,
+        uniaxial_stress: bool,
+        ensemble: bool,
+        at: &[f64],
+    ) -> Vec<(f64, f64)> {
+        use super::super::ensemble::{complete, radial_return, von_mises, Third};
         use crate::kernel::Kernel;
         let kernel = crate::kernel::KernelChoice::analytic(3).unwrap();
         let h = 1.3;
@@ -402,7 +431,7 @@ mod tests {
         let wsum: f64 = w.iter().sum();
         let cal = Calibration::of(3);
         let mut st = vec![PairState::default(); r0s.len()];
-        let steps = 4000;
+        let steps = 12000;
         let e_max = at.iter().copied().fold(0.0, f64::max);
         let mut out = Vec::new();
         let mut next = 0;
@@ -421,24 +450,48 @@ mod tests {
                 .map(|x| (x.component_mul(&f).norm() / x.norm()).ln())
                 .collect();
             let theta = 3.0 * w.iter().zip(&strains).map(|(a, b)| a * b).sum::<f64>() / wsum;
-            for b in 0..r0s.len() {
-                let y = r0s[b].component_mul(&f);
-                let r = y.norm();
-                let ps = pair_stress(
-                    &cal,
-                    law,
-                    cb[b],
-                    st[b],
-                    &PairStrain {
+            let mut taus: Vec<PairStress> = (0..r0s.len())
+                .map(|b| {
+                    let x = PairStrain {
                         s: strains[b],
                         theta,
                         rate: 0.0,
                         t: 300.0,
-                    },
-                );
-                st[b] = ps.state;
+                    };
+                    if ensemble {
+                        pair_elastic(&cal, law, cb[b], st[b], &x)
+                    } else {
+                        pair_stress(&cal, law, cb[b], st[b], &x)
+                    }
+                })
+                .collect();
+            if ensemble {
+                // the family's particle return (ensemble.rs) on one
+                // particle of a homogeneous lattice: every f_ij = f_i
+                let mut s = nalgebra::Matrix3::<f64>::zeros();
+                let mut work = 0.0;
+                for (b, ps) in taus.iter().enumerate() {
+                    let y = r0s[b].component_mul(&f);
+                    let n = y / y.norm();
+                    let lever = y.norm() / r0s[b].norm();
+                    s += (w[b] * lever * ps.tau) * n * n.transpose();
+                    work += w[b] * lever * ps.tau * ps.e_el * 3.0 / wsum;
+                }
+                let vm = von_mises(&complete(3, &(s * (3.0 / wsum)), Third::Traceless));
+                let bar = st.iter().map(|p| p.eps_bar).sum::<f64>() / st.len() as f64;
+                let ret = radial_return(vm, law.flow.flow_stress(bar, 0.0, 300.0), work);
+                for ps in taus.iter_mut() {
+                    ps.state.eps_p += (1.0 - ret.f) * ps.e_el;
+                    ps.state.eps_bar += ret.dbar;
+                    ps.tau *= ret.f;
+                }
+            }
+            for b in 0..r0s.len() {
+                let y = r0s[b].component_mul(&f);
+                let r = y.norm();
+                st[b] = taus[b].state;
                 let n = y / r;
-                sig += (r * kernel.dw(r0s[b].norm(), h).abs() * ps.tau) * n * n.transpose();
+                sig += (r * kernel.dw(r0s[b].norm(), h).abs() * taus[b].tau) * n * n.transpose();
             }
             if next < at.len() && e >= at[next] - 1e-12 {
                 let dev = sig - nalgebra::Matrix3::identity() * (sig.trace() / 3.0);
@@ -457,21 +510,33 @@ mod tests {
         out
     }
 
-    /// Up to ε̄ = 0.1 the ensemble's flow stress on the lattice is within
+    /// Up to ε̄ = 0.1 the pair rule's flow stress on the lattice is within
     /// this fraction of Y(ε̄) (measured 0.94–1.01: a bond near the neutral
     /// direction yields late, so the ensemble reaches the von Mises surface
     /// from below).
     const LATTICE_FLOW_TOL: f64 = 0.07;
 
+    /// With the particle-level return (`yield_ensemble`) the flow stress is
+    /// within this fraction of Y(ε̄) up to ε̄ = 2, in both paths and both
+    /// laws. The return puts the normalised virial on Y, so the perfectly
+    /// plastic ensemble is at the lattice's kernel sum Σ r0|W'(r0)|/d =
+    /// 0.9935 (the test measures the unnormalised virial); with Johnson–Cook
+    /// the particle's ε̄ (the return's plastic work over Y) lags the path's
+    /// at large distortion, where the bonds' dilatation is not the true one
+    /// in isochoric flow and part of the bond work goes through it: measured
+    /// 0.99 Y at ε̄ = 0.3, 0.95 at 1.0, 0.90 at 2.0.
+    const ENSEMBLE_FLOW_TOL: f64 = 0.11;
+
     /// The bond ensemble's flow stress on the cubic lattice against the von
     /// Mises stress Y(ε̄) of the continuum, in uniaxial stress (the Taylor
     /// rod's state) and in uniaxial strain, perfectly plastic and with
-    /// Johnson–Cook hardening (OFHC Cu): within LATTICE_FLOW_TOL up to
-    /// ε̄ = 0.1. Beyond, the persistent bonds of the reference lattice
-    /// leave von Mises (printed; docs/strength.md): in uniaxial stress
-    /// 0.90 Y at ε̄ = 0.3, 1.25 Y at 0.6 and 1.59 Y at 1.0 (perfectly
-    /// plastic), the stretched lateral bonds carrying their yield stress on
-    /// a longer lever.
+    /// Johnson–Cook hardening (OFHC Cu). The manual's pair rule: within
+    /// LATTICE_FLOW_TOL up to ε̄ = 0.1; beyond, the persistent bonds of the
+    /// reference lattice leave von Mises (printed; docs/strength.md): in
+    /// uniaxial stress 0.90 Y at ε̄ = 0.3, 1.25 Y at 0.6 and 1.59 Y at 1.0
+    /// (perfectly plastic), the stretched lateral bonds carrying their
+    /// yield stress on a longer lever. The particle-level return
+    /// (`yield_ensemble`): within ENSEMBLE_FLOW_TOL up to ε̄ = 2.
     #[test]
     fn lattice_flow_stress_is_von_mises() {
         let jc = PairLaw {
@@ -500,27 +565,42 @@ mod tests {
             },
             ..jc
         };
-        let at = [0.05, 0.1, 0.3, 0.6, 1.0];
-        for (name, law) in [("perfectly plastic", &epp), ("Johnson-Cook", &jc)] {
-            for us in [true, false] {
-                let r = lattice_flow_ratio(law, us, &at);
-                println!(
-                    "{name}, {}: {}",
-                    if us {
-                        "uniaxial stress"
-                    } else {
-                        "uniaxial strain"
-                    },
-                    r.iter()
-                        .map(|(e, q)| format!("eps {e:.3} -> {q:.4}"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-                for &(e, q) in r.iter().filter(|(e, _)| *e <= 0.1) {
-                    assert!(
-                        (q - 1.0).abs() < LATTICE_FLOW_TOL,
-                        "{name}, uniaxial stress {us}: σ_vm/Y = {q} at ε̄ = {e}"
+        for ensemble in [false, true] {
+            for (name, law) in [("perfectly plastic", &epp), ("Johnson-Cook", &jc)] {
+                for us in [true, false] {
+                    // the log strains of ε̄ = 0.05 … 2 (×3/2 in uniaxial strain)
+                    let scale = if us { 1.0 } else { 1.5 };
+                    let at: Vec<f64> = [0.05, 0.0667, 0.1, 0.3, 0.6, 1.0, 1.5, 2.0]
+                        .iter()
+                        .map(|e| e * scale)
+                        .collect();
+                    let r = lattice_flow_ratio(law, us, ensemble, &at);
+                    println!(
+                        "{}, {name}, {}: {}",
+                        if ensemble { "ensemble" } else { "pair rule" },
+                        if us {
+                            "uniaxial stress"
+                        } else {
+                            "uniaxial strain"
+                        },
+                        r.iter()
+                            .map(|(e, q)| format!("eps {e:.3} -> {q:.4}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     );
+                    // the pair rule up to the log strain 0.1 (ε̄ = 0.1 in
+                    // uniaxial stress, 0.067 in uniaxial strain)
+                    let (tol, upto) = if ensemble {
+                        (ENSEMBLE_FLOW_TOL, 2.0)
+                    } else {
+                        (LATTICE_FLOW_TOL, 0.1 / scale)
+                    };
+                    for &(e, q) in r.iter().filter(|(e, _)| *e <= upto) {
+                        assert!(
+                            (q - 1.0).abs() < tol,
+                            "{name}, ensemble {ensemble}, uniaxial stress {us}: σ_vm/Y = {q} at ε̄ = {e}"
+                        );
+                    }
                 }
             }
         }

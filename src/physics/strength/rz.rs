@@ -219,6 +219,7 @@ impl Strength {
         theta: f64,
         hoop: &HoopState,
         g: &Gather,
+        ensemble: Option<f64>,
     ) -> (f64, f64) {
         let ep = hoop.eps_p[i];
         let Some(law) = self.law(v.region[i], v.region[i]) else {
@@ -232,6 +233,10 @@ impl Strength {
         let trial = 2.0 * law.g * (eps_tt - theta3 / 3.0 - ep);
         if !law.flow.model.yields() {
             return (trial, ep);
+        }
+        if let Some(f) = ensemble {
+            // the particle-level return (`ensemble.rs`) scaled the ring too
+            return (f * trial, ep + (1.0 - f) * trial / (2.0 * law.g));
         }
         let d = self.dim as f64;
         let sigma = if g.w > 0.0 {
@@ -275,14 +280,32 @@ impl Strength {
         for (i, th) in theta.iter_mut().enumerate() {
             *th += HOOP_THETA_SHARE * (rt[i] / hoop.r0[i]).ln();
         }
-        let outs = self.bond_pass(&pv, bonds, &theta, kernel);
+        let mut outs = self.bond_pass(&pv, bonds, &theta, kernel);
+        let factors = (self.ensemble && self.plastic).then(|| {
+            // the rings' elastic hoop trials and hoop rates, then the return
+            let trials: Vec<(f64, f64)> = (0..v.x.len())
+                .map(|i| {
+                    let mut x = 0.0;
+                    if let Some(law) = self.law(v.region[i], v.region[i]) {
+                        if v.phase[i] < Phase::Melting.code() {
+                            let eps_tt = (rt[i] / hoop.r0[i]).ln();
+                            let theta3 = theta2[i] + eps_tt;
+                            x = 2.0 * law.g * (eps_tt - theta3 / 3.0 - hoop.eps_p[i]);
+                        }
+                    }
+                    (x, v.v[i].x / rt[i])
+                })
+                .collect();
+            self.ensemble_return(&pv, bonds, &mut outs, kernel, Some(&trials))
+        });
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let per: Vec<(StrengthRow, f64, f64)> = (0..v.x.len())
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|i| {
                 let g = self.gather_rz(i, &pv, &rt, bonds, &outs, kernel);
-                let (x, ep) = self.hoop_stress(i, &pv, rt[i], theta2[i], hoop, &g);
+                let f = factors.as_ref().map(|y| y[i].f);
+                let (x, ep) = self.hoop_stress(i, &pv, rt[i], theta2[i], hoop, &g, f);
                 let a = x * g.d / (v.rho[i] * rt[i]);
                 let gm = self.g_max[v.region[i] as usize];
                 let c2 = cs[i] * cs[i] + 4.0 * gm / (3.0 * v.rho[i]);
@@ -388,6 +411,7 @@ mod tests {
             seed: 1,
             // the axis: a mirror at r = 0 (config.rs adds it to every RZ run)
             mirrors: vec![Some((0, 0.0))],
+            ensemble: false,
         }
     }
 
