@@ -1158,7 +1158,10 @@ fn tennis(run: &Run) -> Result<Vec<Row>, Fail> {
 /// R/6) and +13.1 % (RZ R/8), the 3D diameter passes (−3.3 %), the RZ one
 /// fails (+9.2 %); with `visc_shear_limiter` the length is +3.8 % in RZ at
 /// R/12 (3D +7.2 % at R/6) but the foot is 15–33 % wide: "The shear limiter on the Taylor
-/// cylinder").
+/// cylinder"); the particle-level yield `yield_ensemble` (a von Mises bond
+/// ensemble to ε̄ = 2) widens the foot further (RZ R/8 +14.7 %, +40.5 % with
+/// the limiter: "The particle-level yield on the Taylor cylinder"), so the
+/// decks keep the pair rule and these bounds are the issue's.
 const TAYLOR_LF: f64 = 1.62;
 const TAYLOR_DF: f64 = 1.36;
 const TAYLOR_LF_REL: f64 = 0.05;

@@ -359,15 +359,47 @@ fn flyer_ep(edits: &[(&str, &str)], tag: &str) -> Vec<(f64, f64, f64, f64)> {
 /// Hugoniot's; with no_strength there is no precursor.
 #[test]
 fn elastic_plastic_flyer_has_the_hel_precursor_and_the_hugoniot_state() {
-    let t = 4.0e-6;
-    let v = 5.0e4;
-    let want = ep_states(v);
-    let m = mat("al6061");
-    let cl = c_l(&m);
+    let want = ep_states(5.0e4);
     let rows = flyer_ep(&[], "flyer-ep");
+    let (xs, xe) = flyer_fronts(&want);
+    check_flyer_ep(&rows, &want);
+    let gap = xe - xs;
+
+    // no strength: where the precursor stood, the material is (nearly) at
+    // rest — only the exponential foot of the hydro shock reaches there
+    let hydro = flyer_ep(
+        &[(
+            "strength_model = elas_perf_plas",
+            "strength_model = no_strength",
+        )],
+        "flyer-ep-none",
+    );
+    let ahead: Vec<f64> = hydro
+        .iter()
+        .filter(|r| r.0 > xs + 0.3 * gap && r.0 < xe - 0.3 * gap)
+        .map(|r| r.1.abs())
+        .collect();
+    let u_none = median(ahead);
+    println!("no strength: median |v| where the precursor stood {u_none:.1} cm/s");
+    assert!(
+        u_none < NO_PRECURSOR_FRAC * want.u1,
+        "precursor without strength: {u_none}"
+    );
+}
+
+/// The flyer's plastic shock and elastic front positions at 4 µs.
+fn flyer_fronts(want: &EpStates) -> (f64, f64) {
+    let t = 4.0e-6;
+    (want.us * t, c_l(&mat("al6061")) * t)
+}
+
+/// The precursor at the HEL (within HEL_TOL) and the plastic state of the
+/// Hugoniot (within PLASTIC_TOL) of a flyer_ep run's last dump.
+fn check_flyer_ep(rows: &[(f64, f64, f64, f64)], want: &EpStates) {
+    let v = 5.0e4;
     // precursor: between the plastic shock and the elastic front, with a
     // margin of a quarter of the gap at each end (the fronts' widths)
-    let (xs, xe) = (want.us * t, cl * t);
+    let (xs, xe) = flyer_fronts(want);
     let gap = xe - xs;
     let pre: Vec<f64> = rows
         .iter()
@@ -411,27 +443,23 @@ fn elastic_plastic_flyer_has_the_hel_precursor_and_the_hugoniot_state() {
         want.rho2
     );
     assert!((up / (0.5 * v) - 1.0).abs() < PLASTIC_TOL, "up {up}");
+}
 
-    // no strength: where the precursor stood, the material is (nearly) at
-    // rest — only the exponential foot of the hydro shock reaches there
-    let hydro = flyer_ep(
+/// The particle-level yield of the bond ensemble (`yield_ensemble`) in the
+/// same 1D impact: in 1D the von Mises surface of the bonds' uniaxial-strain
+/// deviator is the pair rule's |τ| = 2Y/3, so the precursor is at the HEL
+/// and the plastic state on the Hugoniot within the same bounds.
+#[test]
+fn yield_ensemble_flyer_has_the_hel_precursor_and_the_hugoniot_state() {
+    let want = ep_states(5.0e4);
+    let rows = flyer_ep(
         &[(
             "strength_model = elas_perf_plas",
-            "strength_model = no_strength",
+            "strength_model = elas_perf_plas\n    yield_ensemble = true",
         )],
-        "flyer-ep-none",
+        "flyer-ep-ensemble",
     );
-    let ahead: Vec<f64> = hydro
-        .iter()
-        .filter(|r| r.0 > xs + 0.3 * gap && r.0 < xe - 0.3 * gap)
-        .map(|r| r.1.abs())
-        .collect();
-    let u_none = median(ahead);
-    println!("no strength: median |v| where the precursor stood {u_none:.1} cm/s");
-    assert!(
-        u_none < NO_PRECURSOR_FRAC * want.u1,
-        "precursor without strength: {u_none}"
-    );
+    check_flyer_ep(&rows, &want);
 }
 
 /// §3.7, §3.9, §3.10: the Johnson–Cook flow stress of the code is the
@@ -478,12 +506,27 @@ fn johnson_cook_flow_stress_is_the_formula() {
 /// status); without rs.nbr the restart is refused.
 #[test]
 fn strength_run_restarts_bit_for_bit_from_its_bonds() {
+    restart_from_bonds("", "ep-restart");
+}
+
+/// The same with the particle-level yield (`yield_ensemble`): its state is
+/// the bonds' (eps_p, yield_state), so rs.nbr restarts it bit for bit.
+#[test]
+fn yield_ensemble_run_restarts_bit_for_bit_from_its_bonds() {
+    restart_from_bonds("\n    yield_ensemble = true", "ens-restart");
+}
+
+fn restart_from_bonds(extra: &str, tag: &str) {
     use std::process::Command;
     let deck_text = std::fs::read_to_string(crate::common::runs::inputs().join("flyer_ep.inp"))
         .unwrap()
         .replace("max_time = 4.0e-6", "max_time = 1.0e-6")
-        .replace("dx = 0.005", "dx = 0.01");
-    let full = TempDir::new("ep-restart-full");
+        .replace("dx = 0.005", "dx = 0.01")
+        .replace(
+            "strength_model = elas_perf_plas",
+            &format!("strength_model = elas_perf_plas{extra}"),
+        );
+    let full = TempDir::new(&format!("{tag}-full"));
     let deck = full.path().join("ep.inp");
     std::fs::write(&deck, &deck_text).unwrap();
     let sphc = |dir: &std::path::Path, args: &[&str]| {
@@ -511,7 +554,7 @@ fn strength_run_restarts_bit_for_bit_from_its_bonds() {
         "no plastic bond in s.04.nbr"
     );
     let k = 2;
-    let d = TempDir::new("ep-restart-k2");
+    let d = TempDir::new(&format!("{tag}-k2"));
     crate::common::runs::stage_restart(&run_dir, d.path(), k);
     // without rs.nbr: refused, naming the file
     let o = sphc(d.path(), &["-q", "r", "i", deck_s]);

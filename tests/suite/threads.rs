@@ -124,6 +124,30 @@ fn strength_2d_same_bytes_with_1_and_2_threads() {
     );
 }
 
+/// The particle-level yield (`yield_ensemble`) in 2D: its gather per
+/// particle and the pair rule min(f_i, f_j) keep the bytes.
+#[test]
+fn strength_ensemble_2d_same_bytes_with_1_and_2_threads() {
+    assert_identical_runs(
+        "flyer_ep.inp",
+        &[
+            ("dimension = 1", "dimension = 2"),
+            ("max_time = 4.0e-6", "max_time = 0.5e-6"),
+            ("dx = 0.005", "dx = 0.02"),
+            ("do_block 1.0", "do_block 0.2 0.2"),
+            ("origin -1.0", "origin -0.2 0"),
+            ("do_block 3.0", "do_block 0.4 0.2"),
+            ("origin 0\n", "origin 0 0\n"),
+            (
+                "strength_model = elas_perf_plas",
+                "strength_model = elas_perf_plas\n    yield_ensemble = true",
+            ),
+        ],
+        "flyer-ep-2d-ens",
+        4,
+    );
+}
+
 /// A fracture run (broken flags in .nbr, nfrac, phase −10, the fragments
 /// tables f.##) writes the same bytes with 1 and 2 threads.
 #[test]

@@ -30,14 +30,12 @@
 //!    is the bonds' law (the w-weighted mean over the bonds whose law
 //!    yields, each with its Weibull strength factor) at (ε̄_i, ε̇_i, T_i).
 //! 4. f_i = min(1, Y_i/σ_vm,i). The plastic strain is work-conjugate:
-//!    the return dissipates (1 − f) σ_trial:ε_el,trial per unit volume, the
-//!    bonds' Σ w (r/r0) τ_b (e_b − ε_p,b) normalised as σ_i (plus
-//!    S_θθ²/(2G) of the ring in RZ), and Δε̄_i is that over Y_i·f/f... i.e.
-//!    Δε̄_i = (1 − f_i) σ_trial:ε_el,trial / σ_vm,i. On an isotropic set
-//!    this is the continuum's (σ_vm − Y)/(3G); on the lattice distorted by
-//!    the flow the ensemble's shear stiffness is not 3G/… and the work form
-//!    keeps ε̄ the strain the plastic flow did (the stress form gave the
-//!    lattice test's Johnson–Cook ensemble 0.92 Y at ε̄ = 1–2).
+//!    the return dissipates f(1 − f) W per unit volume, W = σ_trial:ε_el,trial
+//!    (the bonds' d Σ w (r/r0) τ_b (e_b − ε_p,b)/Σ w, plus S_θθ²/(2G) of
+//!    the ring in RZ), so Δε̄_i = (1 − f_i) W/σ_vm,i, that work over Y_i.
+//!    On an isotropic set W = σ_vm²/(3G) and this is the continuum's
+//!    (σ_vm − Y)/(3G); on a lattice distorted by the flow the ensemble's
+//!    shear stiffness is not 3G and the work form follows it.
 //! 5. A bond takes f_ij = min(f_i, f_j) (symmetric in i and j, so its force
 //!    is still one central number for both ends: momentum and angular
 //!    momentum stay exact); τ_b = f_ij τ_b, its plastic offset takes the
@@ -293,8 +291,11 @@ mod tests {
         let back = rate_tensor(3, &(2.0 * d), 0.0);
         assert!((back - d).norm() < ROUNDOFF);
         assert!((equivalent_rate(&d) - 1.0).abs() < ROUNDOFF);
-        let rz = rate_tensor(2, &(2.0 * Matrix3::from_diagonal(&nalgebra::Vector3::new(0.5, -1.0, 0.0))), 0.5);
-        assert!((equivalent_rate(&rz) - 1.0).abs() < ROUNDOFF);
+        // RZ: D_rr = ½, D_zz = −1 in plane (X = 2D + tr₂D I₂), D_θθ = ½
+        let x2 = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.5, -2.5, 0.0));
+        let rz = rate_tensor(2, &x2, 0.5);
+        let want = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.5, -1.0, 0.5));
+        assert!((rz - want).norm() < ROUNDOFF, "{rz}");
     }
 
     #[test]
