@@ -219,7 +219,6 @@ impl Strength {
         theta: f64,
         hoop: &HoopState,
         g: &Gather,
-        ensemble: Option<f64>,
     ) -> (f64, f64) {
         let ep = hoop.eps_p[i];
         let Some(law) = self.law(v.region[i], v.region[i]) else {
@@ -233,10 +232,6 @@ impl Strength {
         let trial = 2.0 * law.g * (eps_tt - theta3 / 3.0 - ep);
         if !law.flow.model.yields() {
             return (trial, ep);
-        }
-        if let Some(f) = ensemble {
-            // the particle-level return (`ensemble.rs`) scaled the ring too
-            return (f * trial, ep + (1.0 - f) * trial / (2.0 * law.g));
         }
         let d = self.dim as f64;
         let sigma = if g.w > 0.0 {
@@ -258,6 +253,27 @@ impl Strength {
         let y = flow.flow_stress(bar, (v.v[i].x / rt).abs(), v.t[i]);
         let x = hoop_return(trial, sigma, y);
         (x, ep + (trial - x) / (2.0 * law.g))
+    }
+
+    /// S_θθ of particle i and its trial plastic hoop strain with
+    /// `yield_ensemble`: the ring's elastic `trial` scaled by the particle's
+    /// factor `f` (`ensemble.rs`), the rest plastic; a law that does not
+    /// yield keeps the trial.
+    fn hoop_ensemble(
+        &self,
+        i: usize,
+        v: &View,
+        trial: f64,
+        f: f64,
+        hoop: &HoopState,
+    ) -> (f64, f64) {
+        let ep = hoop.eps_p[i];
+        match self.law(v.region[i], v.region[i]) {
+            Some(law) if law.flow.model.yields() => {
+                (f * trial, ep + (1.0 - f) * trial / (2.0 * law.g))
+            }
+            _ => (trial, ep),
+        }
     }
 
     /// The strength terms of a cylindrical run (module header): `v` carries
@@ -296,7 +312,8 @@ impl Strength {
                     (x, v.v[i].x / rt[i])
                 })
                 .collect();
-            self.ensemble_return(&pv, bonds, &mut outs, kernel, Some(&trials))
+            let y = self.ensemble_return(&pv, bonds, &mut outs, kernel, Some(&trials));
+            (y, trials)
         });
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let per: Vec<(StrengthRow, f64, f64)> = (0..v.x.len())
@@ -304,8 +321,10 @@ impl Strength {
             .with_min_len(MIN_CHUNK)
             .map(|i| {
                 let g = self.gather_rz(i, &pv, &rt, bonds, &outs, kernel);
-                let f = factors.as_ref().map(|y| y[i].f);
-                let (x, ep) = self.hoop_stress(i, &pv, rt[i], theta2[i], hoop, &g, f);
+                let (x, ep) = match &factors {
+                    Some((y, trials)) => self.hoop_ensemble(i, v, trials[i].0, y[i].f, hoop),
+                    None => self.hoop_stress(i, &pv, rt[i], theta2[i], hoop, &g),
+                };
                 let a = x * g.d / (v.rho[i] * rt[i]);
                 let gm = self.g_max[v.region[i] as usize];
                 let c2 = cs[i] * cs[i] + 4.0 * gm / (3.0 * v.rho[i]);
