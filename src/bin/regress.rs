@@ -1159,7 +1159,7 @@ fn tennis(run: &Run) -> Result<Vec<Row>, Fail> {
 /// fails (+9.2 %); with `visc_shear_limiter` the length is +3.8 % in RZ at
 /// R/12 (3D +7.2 % at R/6) but the foot is 15–33 % wide: "The shear limiter on the Taylor
 /// cylinder"); the particle-level yield `yield_ensemble` (a von Mises bond
-/// ensemble to ε̄ = 2) widens the foot further (RZ R/8 +14.7 %, +40.5 % with
+/// ensemble to ε̄ = 2) widens the foot further (RZ R/8 +13.2 %, +37.4 % with
 /// the limiter: "The particle-level yield on the Taylor cylinder"), so the
 /// decks keep the pair rule and these bounds are the issue's.
 const TAYLOR_LF: f64 = 1.62;
