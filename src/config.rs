@@ -144,6 +144,12 @@ pub fn check_supported(pr: &Problem) -> Result<(), ConfigError> {
     if p.total_energy {
         total_energy_refusals(pr, &mut refuse);
     }
+    if !p.hydro.visc_switch && p.hydro.visc_switch_kind != "mm" {
+        refuse(
+            pr.spans.get("visc_switch_kind").cloned(),
+            "`visc_switch_kind` has no effect: it chooses the source of `visc_switch`, which is off (set `visc_switch = true`)".into(),
+        );
+    }
     // the viscosity's switches scale a viscosity that is not there
     if p.hydro.av_alpha == 0.0 && p.hydro.av_beta == 0.0 {
         for (name, on) in [

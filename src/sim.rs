@@ -226,7 +226,7 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
     let cfg = &spec.physics;
     p.set_continuity(cfg.continuity);
     match &cfg.hydro.switch {
-        Some(sw) => p.set_visc_switch(true, sw.alpha_max),
+        Some(sw) => p.set_visc_switch(true, sw.alpha0()),
         None => p.set_visc_switch(false, 0.0),
     }
     let b = &spec.physics.boundaries;

@@ -37,6 +37,8 @@ Exit status 0 if every figure passes, 1 if one fails, 2 on a usage error.
   --quick               only shock.inp and eos_test.inp (a few seconds)
   --only A,B            only these decks (names with or without .inp)
   --work DIR            keep the runs in DIR/<deck> (default: a temporary folder, removed)
+  --inputs DIR          read the decks from DIR (default: the shipped inputs/), e.g. copies
+                        edited with options (scripts/gas_multid.sh)
   --tolerance-factor F  multiply every tolerance by F (F < 1 shows how close each figure is)";
 
 /// How close a value must be to its reference.
@@ -1830,6 +1832,8 @@ struct Args {
     only: Option<Vec<String>>,
     work: Option<PathBuf>,
     factor: f64,
+    /// The decks' folder (default: the shipped inputs/).
+    inputs: Option<PathBuf>,
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
@@ -1837,6 +1841,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
         only: None,
         work: None,
         factor: 1.0,
+        inputs: None,
     };
     let mut it = args.iter();
     while let Some(w) = it.next() {
@@ -1856,6 +1861,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
                 )
             }
             "--work" => a.work = Some(PathBuf::from(val("--work")?)),
+            "--inputs" => a.inputs = Some(PathBuf::from(val("--inputs")?)),
             "--tolerance-factor" => {
                 let v = val("--tolerance-factor")?;
                 a.factor = v
@@ -1923,7 +1929,10 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.is_empty() { 0 } else { 2 });
         }
     };
-    let inputs = Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs");
+    let inputs = args
+        .inputs
+        .clone()
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("inputs"));
     let (work, temporary) = match &args.work {
         Some(w) => (w.clone(), false),
         None => (

@@ -304,6 +304,22 @@ impl Boundaries {
         }
     }
 
+    /// The image at ghost `k` of a rate vector `a` of its source at `x`
+    /// (an acceleration): the linear part of each image's velocity map,
+    /// image(x, a) − image(x, 0), applied in boundary order, so a moving
+    /// wall's velocity offset does not enter a rate.
+    pub fn ghost_vector(&self, g: &Ghosts, k: usize, x: Vec3, a: Vec3) -> Vec3 {
+        let (mut gx, mut ga) = (x, a);
+        for (w, b) in self.kinds.iter().enumerate() {
+            if g.mask[k] & (1 << w) != 0 {
+                let (nx, img) = b.image(gx, ga);
+                ga = img - b.image(gx, Vec3::zeros()).1;
+                gx = nx;
+            }
+        }
+        ga
+    }
+
     /// The state ghost `k` carries, from its source's: each boundary that
     /// imaged it applies its rule, in boundary order.
     pub fn ghost_state(&self, g: &Ghosts, k: usize, source: GhostState) -> GhostState {

@@ -36,6 +36,9 @@ pub struct Ctx<'a> {
     pub d: &'a Derived,
     pub nb: Neighbourhood<'a>,
     pub boundaries: &'a crate::boundary::Boundaries,
+    /// Cullen & Dehnen's α_loc and v_sig of every real particle
+    /// (hydro/cd.rs); empty unless `visc_switch_kind = cd`.
+    pub cd: &'a [super::hydro::cd::Local],
 }
 
 impl Ctx<'_> {

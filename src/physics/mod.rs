@@ -277,7 +277,16 @@ pub fn evaluate(
             d: &d,
             nb: Neighbourhood::of(scratch, s.len(), &cfg.kernel),
             boundaries: &cfg.boundaries,
+            cd: &[],
         };
+        // Cullen & Dehnen's indicator: its two passes, only when asked
+        let cd = match &cfg.hydro.switch {
+            Some(sw) if sw.kind == hydro::switch::Kind::CullenDehnen => {
+                hydro::cd::locals(&ctx, sw.alpha_max)
+            }
+            _ => Vec::new(),
+        };
+        let ctx = Ctx { cd: &cd, ..ctx };
         // cylindrical geometry has its own hydro family and refuses the
         // options (config.rs), so nothing composes with it
         let mut rows = if cfg.geometry.is_cylindrical() {

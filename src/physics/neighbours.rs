@@ -203,4 +203,11 @@ impl<'a> Neighbourhood<'a> {
     pub fn w(&self, r: f64, h: f64) -> f64 {
         self.kernel.w(r, h)
     }
+
+    /// The kernel's support radius in smoothing lengths (2 for the cubic
+    /// B-spline).
+    #[inline]
+    pub fn support(&self) -> f64 {
+        self.support
+    }
 }

@@ -503,6 +503,144 @@ fn viscosity_switch_is_high_at_the_shock_and_low_elsewhere() {
     assert!(l1 < SWITCH_L1_RHO, "{l1}");
 }
 
+// --- Cullen & Dehnen's switch (visc_switch_kind = cd) --------------------
+
+/// The switch's lines for Cullen & Dehnen's source.
+const CD_LINES: &str = "visc_switch = true\n visc_switch_kind = cd";
+
+/// Round-off allowance of rates summed over a lattice neighbourhood.
+const CD_ROUNDOFF: f64 = 1e-9;
+/// Morris & Monaghan's source uses the plain SPH divergence, whose lattice
+/// sum is exact to about 0.1 % (docs/physics.md, the 2D default h).
+const MM_LATTICE: f64 = 1e-2;
+
+/// Gas at rest: no gradient, so α_loc = 0 and v_sig = c; with α = 0.6 on
+/// every particle, dα/dt = −(α − α_min) ℓ c/h exactly (the decay of
+/// Cullen & Dehnen over h/(ℓ v_sig)), the free ends too (their pressure
+/// acceleration has a divergence, but ξ = 0 without a velocity gradient).
+#[test]
+fn cd_switch_at_rest_decays_as_its_equation_says() {
+    let (spec, mut p) = state(&gas_deck(1, 100, CD_LINES));
+    assert!(p.s.alpha.iter().all(|&a| a == 0.1), "α starts at α_min");
+    p.s.alpha.iter_mut().for_each(|a| *a = 0.6);
+    let (r, d) = rates(&spec, &p);
+    let mut worst: f64 = 0.0;
+    for i in 0..p.len() {
+        let want = -(0.6 - 0.1) * 0.1 * d.cs[i] / p.s.h[i];
+        worst = worst.max((r.dalpha[i] / want - 1.0).abs());
+    }
+    println!("cd at rest: worst rel err of dalpha/dt {worst:.1e}");
+    assert!(worst < CD_ROUNDOFF, "{worst}");
+}
+
+/// A homologous compression v = −k x of a 2D lattice at uniform pressure
+/// (interior particles, 5h clear of the free edges, where the pressure
+/// acceleration is zero): the corrected gradient is exact, G = −k I,
+/// ∇·v = −2k, S = 0, R = −1, Ḋ = −tr G² = −2k², so A = 2k² and
+/// α_loc = α_max H² A/(v_sig² + H² A) with H = 2h and
+/// v_sig = c + k r_max, r_max the farthest lattice neighbour (< 2h).
+/// At k = 0.05 c/h α_loc < α_min: Cullen & Dehnen's α stays at α_min
+/// (dα/dt = 0), while Morris & Monaghan's rises at 2k(α_max − α_min)
+/// (the pre-shock heating of Noh's inflow); at k = 0.5 c/h it rises
+/// towards α_loc at v_sig/h as the closed form says.
+#[test]
+fn cd_switch_tells_a_smooth_compression_from_a_shock() {
+    // 40 × 40 particles (nparticles counts them all in 2D)
+    let n = 40;
+    for k_ch in [0.05, 0.5] {
+        let (spec, mut p) = state(&gas_deck(2, n * n, CD_LINES));
+        let (spec_mm, _) = state(&gas_deck(2, n * n, "visc_switch = true"));
+        assert_eq!(p.len(), n * n);
+        let (_, d0) = rates(&spec, &p);
+        let (h, c) = (p.s.h[0], d0.cs[0]);
+        let k = k_ch * c / h;
+        for i in 0..p.len() {
+            p.s.v[i] = -k * p.s.x[i];
+        }
+        p.s.alpha.iter_mut().for_each(|a| *a = 0.1);
+        let (r, d) = rates(&spec, &p);
+        let (r_mm, _) = rates(&spec_mm, &p);
+        let dx = 1.0 / n as f64;
+        let r_max = (-3i32..=3)
+            .flat_map(|a| (-3i32..=3).map(move |b| dx * ((a * a + b * b) as f64).sqrt()))
+            .filter(|&r| r < 2.0 * h)
+            .fold(0.0, f64::max);
+        let vsig = c + k * r_max;
+        let big_h = 2.0 * h;
+        let a = 2.0 * k * k;
+        let loc = big_h * big_h * a / (vsig * vsig + big_h * big_h * a);
+        let want = (loc.max(0.1) - 0.1) * vsig / h;
+        let inner = |i: usize| {
+            let x = p.s.x[i];
+            x.x.abs().max(x.y.abs()) < 0.5 - 5.0 * h
+        };
+        let mut count = 0;
+        for i in (0..p.len()).filter(|&i| inner(i)) {
+            count += 1;
+            assert!((d.cs[i] / c - 1.0).abs() < CD_ROUNDOFF);
+            let err = (r.dalpha[i] - want).abs() / (vsig / h);
+            assert!(
+                err < CD_ROUNDOFF,
+                "k {k_ch} c/h: dalpha {} vs {want}",
+                r.dalpha[i]
+            );
+            let mm = 2.0 * k * 0.9;
+            assert!(
+                (r_mm.dalpha[i] / mm - 1.0).abs() < MM_LATTICE,
+                "{}",
+                r_mm.dalpha[i]
+            );
+        }
+        println!(
+            "cd homologous k = {k_ch} c/h: alpha_loc {loc:.4} (alpha_min 0.1), cd dalpha {want:.3e}, mm dalpha {:.3e} ({count} particles)",
+            2.0 * k * 0.9
+        );
+        assert!(count > 100, "{count} of {} (h {h})", p.len());
+    }
+}
+
+/// Shock tube N = 500 with Cullen & Dehnen's switch: the bounds on
+/// the 1D tube (L1 ρ ≤ 4.6e-3, KE within 0.3 % of the exact integral).
+const CD_TUBE_L1_RHO: f64 = 4.6e-3;
+const CD_TUBE_KE_REL: f64 = 3e-3;
+
+#[test]
+fn cd_switch_keeps_the_shock_tube() {
+    let run = run_deck(
+        "shock.inp",
+        &[(
+            "    smooth_vars = 1",
+            "    smooth_vars = 1\n    visc_switch = true\n    visc_switch_kind = cd",
+        )],
+        "cdshock",
+    );
+    let d = run.dump(15);
+    let p = &d.particles;
+    let t = common::runs::meta_time(&d);
+    let ex = common::shock41::exact();
+    let xs: Vec<f64> = (0..p.len()).map(|i| p.s.x[i].x).collect();
+    let w: Vec<f64> = (0..p.len()).map(|i| p.m[i] / p.rho[i]).collect();
+    let l1 = common::l1_error(&xs, &p.rho, |x| ex.at(0.0, t, x).rho, Some(&w));
+    let ke: f64 = (0..p.len())
+        .map(|i| 0.5 * p.m[i] * p.s.v[i].norm_squared())
+        .sum();
+    let ke_exact = common::riemann::integrals(&ex, 0.0, t, -0.4, 0.6).kinetic;
+    let shock = ex.wave_speeds().right.front() * t;
+    let at_shock = (0..p.len())
+        .filter(|&i| (xs[i] - shock).abs() < 0.01)
+        .map(|i| p.s.alpha[i])
+        .fold(0.0, f64::max);
+    println!(
+        "cd shock tube: L1 rho {l1:.3e}, KE {:+.3} % of exact, alpha at the shock {at_shock:.3}",
+        100.0 * (ke / ke_exact - 1.0)
+    );
+    assert!(l1 < CD_TUBE_L1_RHO, "{l1}");
+    assert!(
+        (ke / ke_exact - 1.0).abs() < CD_TUBE_KE_REL,
+        "{ke} vs {ke_exact}"
+    );
+}
+
 // --- validation table (docs/validation.md, "Gas options") -----------------
 
 /// Gas constant of the decks' perfect gas, erg/(g K).

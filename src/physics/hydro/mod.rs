@@ -8,6 +8,7 @@
 //! Code names → symbols: `av_alpha` α, `av_beta` β, `Side::balsara` f_i,
 //! `Acc::drho` Σ_j m_j v_ij·∇_i W_ij, `Acc::mu_max` max |μ_ij|.
 
+pub mod cd;
 pub mod diffusion;
 pub mod pair;
 mod params;
@@ -67,6 +68,11 @@ impl Hydro {
                 alpha_max: q.av_alpha,
                 decay: q.visc_decay,
                 limiter: q.balsara,
+                kind: if q.visc_switch_kind == "cd" {
+                    switch::Kind::CullenDehnen
+                } else {
+                    switch::Kind::MorrisMonaghan
+                },
             }),
         }
     }
@@ -105,7 +111,7 @@ impl Family for Hydro {
         let alpha = |q: usize| {
             let a = match &self.switch {
                 None => 1.0,
-                Some(sw) => sw.clamp(s.alpha[q]) / sw.alpha_max,
+                Some(sw) => sw.used(s.alpha[q], ctx.cd.get(q)) / sw.alpha_max,
             };
             if xi.is_empty() {
                 a

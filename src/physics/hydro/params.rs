@@ -7,6 +7,8 @@ use crate::paramspec::{Bound, Kind};
 
 const NONNEG: Option<Bound> = Some(Bound::Incl(0.0));
 const POS: Option<Bound> = Some(Bound::Excl(0.0));
+/// The sources of `visc_switch` (switch.rs).
+const SWITCH_KINDS: &[&str] = &["mm", "cd"];
 
 crate::param_table! {
     /// Parameters of the hydro family.
@@ -23,6 +25,7 @@ crate::param_table! {
     av_g1: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.3", "Artificial thermal diffusion coefficient g1.";
     av_g2: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.3", "Artificial thermal diffusion coefficient g2.";
     visc_switch: bool = false, Kind::Bool, "", [None, None], "§1.3", "Time-dependent viscosity coefficient per particle (Morris & Monaghan 1997, source of Rosswog et al. 2000, Balsara limiter when balsara is on): alpha decays to visc_alpha_min away from shocks and rises to av_alpha in compression (sphc extension).";
+    visc_switch_kind: String = "mm", Kind::Choice(SWITCH_KINDS), "", [None, None], "§1.3", "Source of visc_switch: mm (Morris & Monaghan 1997, from -div v) or cd (Cullen & Dehnen 2010, from the time derivative of div v with their limiter; alpha rises at once to alpha_loc and decays over h/(visc_decay v_sig)) (sphc extension).";
     visc_alpha_min: f64 = 0.1, Kind::Real, "", [NONNEG, None], "§1.3", "Floor of the switched viscosity coefficient (visc_switch).";
     visc_decay: f64 = 0.1, Kind::Real, "", [POS, None], "§1.3", "Decay rate l of the switched coefficient, d alpha/dt = -(alpha - alpha_min) l c/h + ... (visc_switch).";
     av_cond: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.3", "Price (2008) artificial conductivity alpha_u on every pair, signal speed sqrt(|P_i - P_j|/rho) (sphc extension; 0 = off, 1 is Price's value).";

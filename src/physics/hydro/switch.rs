@@ -19,11 +19,36 @@
 //! store (dump column `visc_alpha`), so it is in every restart dump and a
 //! restart continues bit for bit. It starts at α_max (a shock at t = 0 is
 //! fully viscous).
+//!
+//! With `visc_switch_kind = cd` the source is Cullen & Dehnen's (2010,
+//! MNRAS 408, 669): α_loc,i of cd.rs, from the time derivative of the
+//! velocity divergence. Their α rises at once to α_loc and decays towards
+//! it over τ = h/(ℓ v_sig) (CD eq. 15 with ℓ = `visc_decay`); as an ODE of
+//! the state (what the Runge–Kutta stages need):
+//!
+//!   dα_i/dt = (α̂_i − α_i) v_sig,i / h_i         if α_i < α̂_i (rise in one signal time),
+//!   dα_i/dt = −(α_i − α̂_i) ℓ v_sig,i / h_i      otherwise (decay),
+//!
+//! α̂ = max(α_loc, α_min), and the viscosity uses max(α_i, α_loc,i) clamped
+//! to [α_min, α_max], so the rise is instantaneous where it acts, as in
+//! Cullen & Dehnen. α starts at α_min (the indicator sees a shock at
+//! t = 0 at once). At rest α_loc = 0 and v_sig = c: α decays as
+//! α_min + (α0 − α_min) exp(−ℓ c t/h), the Morris–Monaghan decay.
 
 use crate::particles::Vec3;
 
 use super::super::family::{Ctx, Family, Row};
 use super::super::PairGeom;
+use super::cd;
+
+/// Whose source drives α.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Morris & Monaghan (1997): max(−∇·v, 0).
+    MorrisMonaghan,
+    /// Cullen & Dehnen (2010): α_loc from d(∇·v)/dt (cd.rs).
+    CullenDehnen,
+}
 
 /// The switch of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,8 +57,9 @@ pub struct ViscSwitch {
     pub alpha_max: f64,
     /// ℓ of the decay term.
     pub decay: f64,
-    /// Balsara's factor limits the source.
+    /// Balsara's factor limits the source (Morris–Monaghan only).
     pub limiter: bool,
+    pub kind: Kind,
 }
 
 impl ViscSwitch {
@@ -41,6 +67,37 @@ impl ViscSwitch {
     #[inline]
     pub fn clamp(&self, a: f64) -> f64 {
         a.clamp(self.alpha_min, self.alpha_max)
+    }
+
+    /// α where a run starts: α_max for Morris–Monaghan (a shock at t = 0
+    /// is fully viscous), α_min for Cullen–Dehnen (α_loc acts at once).
+    pub fn alpha0(&self) -> f64 {
+        match self.kind {
+            Kind::MorrisMonaghan => self.alpha_max,
+            Kind::CullenDehnen => self.alpha_min,
+        }
+    }
+
+    /// The α the viscosity uses: the evolved α, or with Cullen–Dehnen the
+    /// larger of it and α_loc, clamped.
+    #[inline]
+    pub fn used(&self, alpha: f64, local: Option<&cd::Local>) -> f64 {
+        match local {
+            Some(l) => self.clamp(alpha.max(l.alpha_loc)),
+            None => self.clamp(alpha),
+        }
+    }
+
+    /// Cullen & Dehnen's dα/dt (module documentation) for α, α_loc, v_sig, h.
+    #[inline]
+    pub fn cd_rate(&self, alpha: f64, local: &cd::Local, h: f64) -> f64 {
+        let a = alpha.min(self.alpha_max);
+        let target = local.alpha_loc.clamp(self.alpha_min, self.alpha_max);
+        if a < target {
+            (target - a) * local.vsig / h
+        } else {
+            -(a - target) * self.decay * local.vsig / h
+        }
     }
 
     /// dα/dt for a particle of coefficient `alpha`, velocity divergence
@@ -81,13 +138,17 @@ impl Family for ViscSwitch {
 
     #[inline]
     fn pair(&self, a: &Side, b: &Side, g: &PairGeom, _j: usize, sum: &mut Sum) {
-        if self.limiter {
+        if self.limiter && self.kind == Kind::MorrisMonaghan {
             sum.curl += b.m * (b.v - a.v).cross(&g.grad);
         }
     }
 
     fn finish(&self, i: usize, sum: &Sum, ctx: &Ctx, row: &mut Row) {
         let (d, s) = (ctx.d, ctx.s);
+        if self.kind == Kind::CullenDehnen {
+            row.dalpha = self.cd_rate(s.alpha[i], &ctx.cd[i], s.h[i]);
+            return;
+        }
         let div = -row.drho / d.rho[i];
         let f = if self.limiter {
             let curl = sum.curl.norm() / d.rho[i];
@@ -108,7 +169,31 @@ mod tests {
         alpha_max: 1.0,
         decay: 0.1,
         limiter: false,
+        kind: Kind::MorrisMonaghan,
     };
+    const CD: ViscSwitch = ViscSwitch {
+        kind: Kind::CullenDehnen,
+        ..SW
+    };
+
+    #[test]
+    fn cullen_dehnen_rises_in_a_signal_time_and_decays_over_ten() {
+        let (vsig, h) = (2.0, 0.5);
+        let at = |alpha_loc| cd::Local { alpha_loc, vsig };
+        // at rest (α_loc = 0): decay towards α_min at ℓ v_sig / h
+        let r = CD.cd_rate(0.6, &at(0.0), h);
+        assert!((r + 0.5 * 0.1 * vsig / h).abs() < 1e-15);
+        // below α_loc: rise at v_sig / h
+        assert!((CD.cd_rate(0.2, &at(0.7), h) - 0.5 * vsig / h).abs() < 1e-15);
+        // above α_loc: decay towards it, not to α_min
+        assert!((CD.cd_rate(0.9, &at(0.4), h) + 0.5 * 0.1 * vsig / h).abs() < 1e-15);
+        // the viscosity sees the larger of α and α_loc, clamped
+        assert_eq!(CD.used(0.3, Some(&at(0.8))), 0.8);
+        assert_eq!(CD.used(0.3, Some(&at(0.0))), 0.3);
+        assert_eq!(CD.used(0.0, Some(&at(0.05))), 0.1);
+        assert_eq!(CD.used(0.5, Some(&at(3.0))), 1.0);
+        assert_eq!((CD.alpha0(), SW.alpha0()), (0.1, 1.0));
+    }
 
     #[test]
     fn decays_to_alpha_min_and_rises_in_compression() {
