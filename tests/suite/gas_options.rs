@@ -647,8 +647,17 @@ fn cd_switch_keeps_the_shock_tube() {
 const R_GAS: f64 = 8.317e7;
 
 /// Option sets of the table: (label, deck lines).
-const OPTION_SETS: [(&str, &str); 6] = [
+const OPTION_SETS: [(&str, &str); 9] = [
     ("defaults", ""),
+    ("cd", "visc_switch = true\n visc_switch_kind = cd"),
+    (
+        "cd+g",
+        "visc_switch = true\n visc_switch_kind = cd\n av_g1 = 1\n av_g2 = 1",
+    ),
+    (
+        "cd+cond",
+        "visc_switch = true\n visc_switch_kind = cd\n av_cond = 1",
+    ),
     ("av_g1=av_g2=1", "av_g1 = 1\n av_g2 = 1"),
     ("av_cond=1", "av_cond = 1"),
     ("visc_switch", "visc_switch = true"),

@@ -65,17 +65,11 @@ struct Sod2d {
     y_spread: f64,
 }
 
-fn sod2d(edits: &[(&str, &str)], tag: &str) -> Sod2d {
-    let run = run_deck("sod2d.inp", edits, tag);
-    let d = run.dump(3);
-    assert_sane("sod2d", &d);
-    let t = meta_time(&d);
-    assert!((t - 1.5e-6).abs() < 1e-18, "ended at {t}");
-    let ec = check_totals(&run, 4.0 * 0.4 * 0.1 + 1.0 * 0.6 * 0.1);
-    let (pl, pr) = (4.0 * R_GAS * 300.0, R_GAS * 300.0);
-    let ex = Riemann::solve(Prim::new(4.0, 0.0, pl), Prim::new(1.0, 0.0, pr), 5.0 / 3.0).unwrap();
+/// Bin means along x (bins of [`BIN`] from x = −0.4) of the particles and
+/// of the exact solution at the same particles: [count, ρ, u, p, ρ_ex,
+/// u_ex, p_ex, x] per non-empty bin (1D and 2D dumps alike).
+fn binned(d: &sphc::dump::LoadedDump, ex: &Riemann, t: f64) -> Vec<[f64; 8]> {
     let q = &d.particles;
-    // bin means of the particles and of the exact solution at the same particles
     let (x0, nb) = (-0.4, 100usize);
     let mut sum = vec![[0.0f64; 8]; nb];
     for i in 0..q.len() {
@@ -93,8 +87,7 @@ fn sod2d(edits: &[(&str, &str)], tag: &str) -> Sod2d {
             s[k] += v;
         }
     }
-    let bins: Vec<[f64; 8]> = sum
-        .iter()
+    sum.iter()
         .filter(|s| s[0] > 0.0)
         .map(|s| {
             let mut m = *s;
@@ -103,7 +96,81 @@ fn sod2d(edits: &[(&str, &str)], tag: &str) -> Sod2d {
             }
             m
         })
-        .collect();
+        .collect()
+}
+
+/// The binned L1(ρ) of a shock-tube dump at 1.5 µs against the §4.1 exact
+/// solution.
+fn binned_l1_rho(d: &sphc::dump::LoadedDump) -> f64 {
+    let (pl, pr) = (4.0 * R_GAS * 300.0, R_GAS * 300.0);
+    let ex = Riemann::solve(Prim::new(4.0, 0.0, pl), Prim::new(1.0, 0.0, pr), 5.0 / 3.0).unwrap();
+    let bins = binned(d, &ex, meta_time(d));
+    bins.iter().map(|b| (b[1] - b[4]).abs()).sum::<f64>() / bins.len() as f64
+}
+
+/// Issue 14's 2D error against 1D: the binned L1(ρ) of sod2d.inp along its
+/// axis over that of shock.inp at the same spacing and options, at two
+/// spacings (0.005, 0.0025 cm). A measurement, not a check (docs/validation.md
+/// "Gas options in 2D and 3D"):
+/// `cargo test --release --test suite multi_dim::sod2d_axis_ratio -- --ignored --nocapture`
+/// (SOD_SETS=label,.. picks option sets).
+#[test]
+#[ignore]
+fn sod2d_axis_ratio() {
+    let sets: [(&str, &str); 6] = [
+        ("defaults", ""),
+        ("visc_switch", "visc_switch = true"),
+        ("cd", "visc_switch = true\n visc_switch_kind = cd"),
+        ("visc_shear_limiter", "visc_shear_limiter = true"),
+        (
+            "cd+shear",
+            "visc_switch = true\n visc_switch_kind = cd\n visc_shear_limiter = true",
+        ),
+        ("balsara", "balsara = true"),
+    ];
+    println!("| spacing cm | options | 2D binned L1 ρ | 1D binned L1 ρ | ratio | 2D wall s |");
+    println!("|---|---|---|---|---|---|");
+    for (n2, n1, dx) in [(4000, 200, 0.005), (16000, 400, 0.0025)] {
+        for (label, lines) in sets {
+            if std::env::var("SOD_SETS").is_ok_and(|v| !v.split(',').any(|w| w == label)) {
+                continue;
+            }
+            let opts = format!("    smooth_vars = 1\n    {lines}");
+            let t0 = std::time::Instant::now();
+            let n2s = format!("nparticles = {n2}");
+            let run2 = run_deck(
+                "sod2d.inp",
+                &[("nparticles = 4000", &n2s), ("    smooth_vars = 1", &opts)],
+                &format!("axis2d-{n2}-{label}"),
+            );
+            let wall = t0.elapsed().as_secs_f64();
+            let l2 = binned_l1_rho(&run2.dump(3));
+            let n1s = format!("nparticles = {n1}");
+            let run1 = run_deck(
+                "shock.inp",
+                &[("nparticles = 500", &n1s), ("    smooth_vars = 1", &opts)],
+                &format!("axis1d-{n1}-{label}"),
+            );
+            let l1 = binned_l1_rho(&run1.dump(15));
+            println!(
+                "| {dx} | {label} | {l2:.4e} | {l1:.4e} | {:.2} | {wall:.1} |",
+                l2 / l1
+            );
+        }
+    }
+}
+
+fn sod2d(edits: &[(&str, &str)], tag: &str) -> Sod2d {
+    let run = run_deck("sod2d.inp", edits, tag);
+    let d = run.dump(3);
+    assert_sane("sod2d", &d);
+    let t = meta_time(&d);
+    assert!((t - 1.5e-6).abs() < 1e-18, "ended at {t}");
+    let ec = check_totals(&run, 4.0 * 0.4 * 0.1 + 1.0 * 0.6 * 0.1);
+    let (pl, pr) = (4.0 * R_GAS * 300.0, R_GAS * 300.0);
+    let ex = Riemann::solve(Prim::new(4.0, 0.0, pl), Prim::new(1.0, 0.0, pr), 5.0 / 3.0).unwrap();
+    let q = &d.particles;
+    let bins = binned(&d, &ex, t);
     let l1 =
         |k: usize| bins.iter().map(|b| (b[k] - b[k + 3]).abs()).sum::<f64>() / bins.len() as f64;
     let centres: Vec<f64> = bins.iter().map(|b| b[7]).collect();

@@ -224,6 +224,21 @@ fn gas_options_restart_bit_for_bit() {
     check_restarts(&deck, 15, &[4, 12], "2");
 }
 
+/// Cullen & Dehnen's switch (`visc_switch_kind = cd`): α is evolved state
+/// (visc_alpha) and α_loc is recomputed from the state (two passes, the
+/// wall ghosts' accelerations imaged), so a restart continues bit for bit.
+#[test]
+fn cd_switch_restart_bit_for_bit() {
+    let d = TempDir::new("cd-deck");
+    let text = std::fs::read_to_string(inputs().join("shock.inp")).unwrap().replace(
+        "    smooth_vars = 1",
+        "    smooth_vars = 1\n    visc_switch = true\n    visc_switch_kind = cd\n    av_g1 = 1\n    av_g2 = 1\n    visc_shear_limiter = true",
+    );
+    let deck = d.0.join("cd.inp");
+    std::fs::write(&deck, text).unwrap();
+    check_restarts(&deck, 15, &[4, 12], "2");
+}
+
 /// A run with a frozen region (§2.10) restarts bit for bit before and after
 /// its defrost: the frozen flags and the constraint work are in the dumps.
 #[test]

@@ -179,6 +179,25 @@ fn gas_options_same_bytes_with_1_and_2_threads() {
 }
 
 #[test]
+fn cd_switch_same_bytes_with_1_and_2_threads() {
+    // Cullen & Dehnen's two passes (corrected gradients of v and of the
+    // pressure acceleration, the walls' ghosts imaged) with the shear
+    // limiter's pass and Balsara's
+    assert_identical_runs(
+        "sod2d.inp",
+        &[
+            ("max_time = 1.5e-6", "max_time = 0.3e-6"),
+            (
+                "    smooth_vars = 1",
+                "    smooth_vars = 1\n    visc_switch = true\n    visc_switch_kind = cd\n    visc_shear_limiter = true\n    balsara = true",
+            ),
+        ],
+        "sod2d-cd",
+        4,
+    );
+}
+
+#[test]
 fn division_3d_same_bytes_with_1_and_2_threads() {
     // particle division (§2.9): the grown particle set, its numbers and the
     // children's orientations do not depend on the thread count

@@ -161,6 +161,8 @@ mod tests {
 
     /// Round-off allowance.
     const ROUNDOFF: f64 = 1e-12;
+    /// The limiter's regulariser at these rates: (1e-4 c/h)²/(32 k)² ≈ 2.4e-6 in 1D.
+    const REGULARISED: f64 = 1e-5;
 
     /// A ballistic homologous collapse v = −k x in d dimensions: G = −k I,
     /// ∇·v = −d k, no shear, every neighbour compressing (R = −1), no
@@ -175,7 +177,7 @@ mod tests {
             }
             let a = indicator(&g, dim, 0.0, -1.0, cs, h);
             let want = dim as f64 * k * k;
-            assert!((a / want - 1.0).abs() < 1e-9, "dim {dim}: {a} vs {want}");
+            assert!((a / want - 1.0).abs() < REGULARISED, "dim {dim}: {a} vs {want}");
             // the same field expanding: every neighbour expands, R = 1: none
             assert_eq!(indicator(&(-g), dim, 0.0, 1.0, cs, h), 0.0);
         }
