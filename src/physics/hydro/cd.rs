@@ -177,7 +177,10 @@ mod tests {
             }
             let a = indicator(&g, dim, 0.0, -1.0, cs, h);
             let want = dim as f64 * k * k;
-            assert!((a / want - 1.0).abs() < REGULARISED, "dim {dim}: {a} vs {want}");
+            assert!(
+                (a / want - 1.0).abs() < REGULARISED,
+                "dim {dim}: {a} vs {want}"
+            );
             // the same field expanding: every neighbour expands, R = 1: none
             assert_eq!(indicator(&(-g), dim, 0.0, 1.0, cs, h), 0.0);
         }
