@@ -903,18 +903,23 @@ mod tests {
         out
     }
 
+    /// A deterministic uniform generator on [0, 1) (an LCG) for the tests.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// The chunked (parallel) partition is the serial stable counting sort:
     /// same slots, same counts, for chunk sizes that divide the range and
     /// that do not, on clustered points with repeats.
     #[test]
     fn chunked_partition_is_the_serial_sort() {
-        let mut state = 777u64;
-        let mut unit = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = uniform(777);
         for dim in 1..=3 {
             let n = 3001;
             let packed: Vec<[f64; 4]> = (0..n)
@@ -958,13 +963,7 @@ mod tests {
     /// coincident ones exercise the one-child and degenerate-box cases.
     #[test]
     fn parallel_split_builds_the_serial_tree() {
-        let mut state = 12345u64;
-        let mut unit = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = uniform(12345);
         for dim in 1..=3 {
             let n = 5000;
             let mut pos = Vec::with_capacity(n);
