@@ -459,6 +459,35 @@ fn viscosity_switch_decays_at_rest_as_its_equation_says() {
     assert!(worst < DECAY_REL, "{worst}");
 }
 
+/// The last dump of shock.inp (N = 500) run with `options` added, its
+/// time, the particles' x and the volume-weighted L1 of ρ against the exact
+/// solution.
+struct SwitchedTube {
+    dump: sphc::dump::LoadedDump,
+    t: f64,
+    xs: Vec<f64>,
+    l1: f64,
+}
+
+fn switched_tube(options: &str, tag: &str) -> SwitchedTube {
+    let run = run_deck(
+        "shock.inp",
+        &[(
+            "    smooth_vars = 1",
+            &format!("    smooth_vars = 1\n{options}"),
+        )],
+        tag,
+    );
+    let dump = run.dump(15);
+    let p = &dump.particles;
+    let t = common::runs::meta_time(&dump);
+    let ex = common::shock41::exact();
+    let xs: Vec<f64> = (0..p.len()).map(|i| p.s.x[i].x).collect();
+    let w: Vec<f64> = (0..p.len()).map(|i| p.m[i] / p.rho[i]).collect();
+    let l1 = common::l1_error(&xs, &p.rho, |x| ex.at(0.0, t, x).rho, Some(&w));
+    SwitchedTube { dump, t, xs, l1 }
+}
+
 /// Shock tube (N = 500) with the switch. A particle crossing a shock
 /// gains α − α_min ≈ (α_max − α_min)(1 − ρ_pre/ρ_post) from the source
 /// (∫ −∇·v dt = ln(ρ_post/ρ_pre)), less the decay: measured 0.34 at this
@@ -472,21 +501,10 @@ const SWITCH_L1_RHO: f64 = 5.5e-3;
 
 #[test]
 fn viscosity_switch_is_high_at_the_shock_and_low_elsewhere() {
-    let run = run_deck(
-        "shock.inp",
-        &[(
-            "    smooth_vars = 1",
-            "    smooth_vars = 1\n    visc_switch = true",
-        )],
-        "vsshock",
-    );
-    let d = run.dump(15);
+    let tube = switched_tube("    visc_switch = true", "vsshock");
+    let (d, t, xs, l1) = (&tube.dump, tube.t, &tube.xs, tube.l1);
     let p = &d.particles;
-    let t = common::runs::meta_time(&d);
     let ex = common::shock41::exact();
-    let xs: Vec<f64> = (0..p.len()).map(|i| p.s.x[i].x).collect();
-    let w: Vec<f64> = (0..p.len()).map(|i| p.m[i] / p.rho[i]).collect();
-    let l1 = common::l1_error(&xs, &p.rho, |x| ex.at(0.0, t, x).rho, Some(&w));
     let shock = ex.wave_speeds().right.front() * t;
     let near = |x: f64| (x - shock).abs() < 0.01;
     let at_shock = (0..p.len())
@@ -606,21 +624,13 @@ const CD_TUBE_KE_REL: f64 = 3e-3;
 
 #[test]
 fn cd_switch_keeps_the_shock_tube() {
-    let run = run_deck(
-        "shock.inp",
-        &[(
-            "    smooth_vars = 1",
-            "    smooth_vars = 1\n    visc_switch = true\n    visc_switch_kind = cd",
-        )],
+    let tube = switched_tube(
+        "    visc_switch = true\n    visc_switch_kind = cd",
         "cdshock",
     );
-    let d = run.dump(15);
+    let (d, t, xs, l1) = (&tube.dump, tube.t, &tube.xs, tube.l1);
     let p = &d.particles;
-    let t = common::runs::meta_time(&d);
     let ex = common::shock41::exact();
-    let xs: Vec<f64> = (0..p.len()).map(|i| p.s.x[i].x).collect();
-    let w: Vec<f64> = (0..p.len()).map(|i| p.m[i] / p.rho[i]).collect();
-    let l1 = common::l1_error(&xs, &p.rho, |x| ex.at(0.0, t, x).rho, Some(&w));
     let ke: f64 = (0..p.len())
         .map(|i| 0.5 * p.m[i] * p.s.v[i].norm_squared())
         .sum();
