@@ -440,6 +440,79 @@ fn blast(run: &Run) -> Result<Vec<Row>, Fail> {
     ])
 }
 
+/// Toro's test 5 (toro5.inp): the L1 errors measured × 1.5; the shocks
+/// within 0.5 % (about a spacing); the star region's worst pressure error
+/// (the collision's blip at the contact), over the particles 3 h clear of
+/// both shocks, bounded at the measured value × 1.5 — the 3 % is a
+/// target this version misses (docs/validation.md).
+const T5_L1_RHO: f64 = 0.062;
+const T5_L1_P: f64 = 4.5e10;
+const T5_SHOCK_REL: f64 = 5.0e-3;
+const T5_STAR_P: f64 = 0.28;
+const T5_ECHECK: f64 = 1.0e-2;
+
+fn left_shock_speed(ex: &Riemann) -> f64 {
+    let (g, l) = (ex.gamma, ex.left);
+    let c = (g * l.p / l.rho).sqrt();
+    l.u - c * ((g + 1.0) / (2.0 * g) * ex.p_star / l.p + (g - 1.0) / (2.0 * g)).sqrt()
+}
+
+fn toro5(run: &Run) -> Result<Vec<Row>, Fail> {
+    let d = run.last_dump()?;
+    let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
+    let (l, g) = run.gas_state(0)?;
+    let (r, _) = run.gas_state(1)?;
+    let ex = Riemann::solve(l, r, g)?;
+    let s = line(&d, -0.4, 0.6);
+    let (xl, xr) = (left_shock_speed(&ex) * t, right_shock_speed(&ex) * t);
+    let star_r = ex.at(0.0, t, xr * (1.0 - 1e-6)).rho;
+    let xs = front(&s.x, &s.rho, r.rho, star_r, true).ok_or(Fail("no shock".into()))?;
+    // the largest h between the shocks (the free ends' expanded h are not
+    // the star region's)
+    let q = &d.particles;
+    let h = (0..q.len())
+        .filter(|&i| (xl..=xr).contains(&q.s.x[i].x))
+        .map(|i| q.s.h[i])
+        .fold(0.0, f64::max);
+    let star_p =
+        s.x.iter()
+            .zip(&s.p)
+            .filter(|(&x, _)| x > xl + 3.0 * h && x < xr - 3.0 * h)
+            .map(|(_, &p)| (p / ex.p_star - 1.0).abs())
+            .fold(0.0, f64::max);
+    Ok(vec![
+        Row::new(
+            "L1(ρ) g/cc, [-0.4, 0.6]",
+            s.l1(&s.rho, |x| ex.at(0.0, t, x).rho),
+            0.0,
+            EXACT,
+            Tol::Abs(T5_L1_RHO),
+        ),
+        Row::new(
+            "L1(p) dyn/cm²",
+            s.l1(&s.p, |x| ex.at(0.0, t, x).p),
+            0.0,
+            EXACT,
+            Tol::Abs(T5_L1_P),
+        ),
+        Row::new(
+            "right shock position cm",
+            xs,
+            xr,
+            EXACT,
+            Tol::Rel(T5_SHOCK_REL),
+        ),
+        Row::new(
+            "star region max |p/p* − 1|",
+            star_p,
+            0.0,
+            EXACT,
+            Tol::Abs(T5_STAR_P),
+        ),
+        run.echeck_row(T5_ECHECK)?,
+    ])
+}
+
 fn toro123(run: &Run) -> Result<Vec<Row>, Fail> {
     let d = run.last_dump()?;
     let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
@@ -1802,6 +1875,7 @@ const DECKS: &[(&str, Check)] = &[
     ("shock", shock),
     ("blast", blast),
     ("toro123", toro123),
+    ("toro5", toro5),
     ("noh", noh),
     ("noh2d", noh2d),
     ("sod2d", sod2d),
