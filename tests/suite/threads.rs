@@ -105,47 +105,33 @@ fn strength_1d_same_bytes_with_1_and_2_threads() {
     );
 }
 
+/// flyer_ep.inp made a small 2D plate-on-plate run.
+const FLYER_EP_2D: [(&str, &str); 7] = [
+    ("dimension = 1", "dimension = 2"),
+    ("max_time = 4.0e-6", "max_time = 0.5e-6"),
+    ("dx = 0.005", "dx = 0.02"),
+    ("do_block 1.0", "do_block 0.2 0.2"),
+    ("origin -1.0", "origin -0.2 0"),
+    ("do_block 3.0", "do_block 0.4 0.2"),
+    ("origin 0\n", "origin 0 0\n"),
+];
+
 /// The 2D strength path (bond calibration, plasticity in 2D) likewise.
 #[test]
 fn strength_2d_same_bytes_with_1_and_2_threads() {
-    assert_identical_runs(
-        "flyer_ep.inp",
-        &[
-            ("dimension = 1", "dimension = 2"),
-            ("max_time = 4.0e-6", "max_time = 0.5e-6"),
-            ("dx = 0.005", "dx = 0.02"),
-            ("do_block 1.0", "do_block 0.2 0.2"),
-            ("origin -1.0", "origin -0.2 0"),
-            ("do_block 3.0", "do_block 0.4 0.2"),
-            ("origin 0\n", "origin 0 0\n"),
-        ],
-        "flyer-ep-2d",
-        4,
-    );
+    assert_identical_runs("flyer_ep.inp", &FLYER_EP_2D, "flyer-ep-2d", 4);
 }
 
 /// The particle-level yield (`yield_ensemble`) in 2D: its gather per
 /// particle and the pair rule min(f_i, f_j) keep the bytes.
 #[test]
 fn strength_ensemble_2d_same_bytes_with_1_and_2_threads() {
-    assert_identical_runs(
-        "flyer_ep.inp",
-        &[
-            ("dimension = 1", "dimension = 2"),
-            ("max_time = 4.0e-6", "max_time = 0.5e-6"),
-            ("dx = 0.005", "dx = 0.02"),
-            ("do_block 1.0", "do_block 0.2 0.2"),
-            ("origin -1.0", "origin -0.2 0"),
-            ("do_block 3.0", "do_block 0.4 0.2"),
-            ("origin 0\n", "origin 0 0\n"),
-            (
-                "strength_model = elas_perf_plas",
-                "strength_model = elas_perf_plas\n    yield_ensemble = true",
-            ),
-        ],
-        "flyer-ep-2d-ens",
-        4,
-    );
+    let mut edits = FLYER_EP_2D.to_vec();
+    edits.push((
+        "strength_model = elas_perf_plas",
+        "strength_model = elas_perf_plas\n    yield_ensemble = true",
+    ));
+    assert_identical_runs("flyer_ep.inp", &edits, "flyer-ep-2d-ens", 4);
 }
 
 /// A fracture run (broken flags in .nbr, nfrac, phase −10, the fragments
