@@ -197,6 +197,16 @@ impl Run {
             gamma,
         ))
     }
+
+    /// A two-region Riemann deck's last dump, its time and the exact
+    /// solution of its regions' initial states.
+    fn riemann_end(&self) -> Result<(LoadedDump, f64, Riemann), Fail> {
+        let d = self.last_dump()?;
+        let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
+        let (l, g) = self.gas_state(0)?;
+        let (r, _) = self.gas_state(1)?;
+        Ok((d, t, Riemann::solve(l, r, g)?))
+    }
 }
 
 fn meta_num(d: &LoadedDump, key: &str) -> Option<f64> {
@@ -315,15 +325,11 @@ const SPHC_KE: f64 = 4.149e9;
 const SPHC_T: f64 = 1.452e-6;
 
 fn shock(run: &Run) -> Result<Vec<Row>, Fail> {
-    let d = run.last_dump()?;
-    let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
-    let (l, g) = run.gas_state(0)?;
-    let (r, _) = run.gas_state(1)?;
-    let ex = Riemann::solve(l, r, g)?;
+    let (d, t, ex) = run.riemann_end()?;
     let s = line(&d, -0.4, 0.6);
     let xs_exact = right_shock_speed(&ex) * t;
     let star_r = ex.at(0.0, t, 0.5 * xs_exact).rho;
-    let xs = front(&s.x, &s.rho, r.rho, star_r, true).ok_or(Fail("no shock".into()))?;
+    let xs = front(&s.x, &s.rho, ex.right.rho, star_r, true).ok_or(Fail("no shock".into()))?;
     let ke = |t: f64| {
         integrate(-0.4, 0.6, |x| {
             let q = ex.at(0.0, t, x);
@@ -405,15 +411,11 @@ const T123_ECHECK: f64 = 1.0e-3;
 const T123_RHO_MIN_REL: f64 = 1.0;
 
 fn blast(run: &Run) -> Result<Vec<Row>, Fail> {
-    let d = run.last_dump()?;
-    let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
-    let (l, g) = run.gas_state(0)?;
-    let (r, _) = run.gas_state(1)?;
-    let ex = Riemann::solve(l, r, g)?;
+    let (d, t, ex) = run.riemann_end()?;
     let s = line(&d, -0.5, 0.5);
     let xs_exact = right_shock_speed(&ex) * t;
     let star_r = ex.at(0.0, t, xs_exact * (1.0 - 1e-6)).rho;
-    let xs = front(&s.x, &s.rho, r.rho, star_r, true).ok_or(Fail("no shock".into()))?;
+    let xs = front(&s.x, &s.rho, ex.right.rho, star_r, true).ok_or(Fail("no shock".into()))?;
     Ok(vec![
         Row::new(
             "L1(ρ) g/cc",
@@ -458,15 +460,11 @@ fn left_shock_speed(ex: &Riemann) -> f64 {
 }
 
 fn toro5(run: &Run) -> Result<Vec<Row>, Fail> {
-    let d = run.last_dump()?;
-    let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
-    let (l, g) = run.gas_state(0)?;
-    let (r, _) = run.gas_state(1)?;
-    let ex = Riemann::solve(l, r, g)?;
+    let (d, t, ex) = run.riemann_end()?;
     let s = line(&d, -0.4, 0.6);
     let (xl, xr) = (left_shock_speed(&ex) * t, right_shock_speed(&ex) * t);
     let star_r = ex.at(0.0, t, xr * (1.0 - 1e-6)).rho;
-    let xs = front(&s.x, &s.rho, r.rho, star_r, true).ok_or(Fail("no shock".into()))?;
+    let xs = front(&s.x, &s.rho, ex.right.rho, star_r, true).ok_or(Fail("no shock".into()))?;
     // the largest h between the shocks (the free ends' expanded h are not
     // the star region's)
     let q = &d.particles;
@@ -514,11 +512,7 @@ fn toro5(run: &Run) -> Result<Vec<Row>, Fail> {
 }
 
 fn toro123(run: &Run) -> Result<Vec<Row>, Fail> {
-    let d = run.last_dump()?;
-    let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
-    let (l, g) = run.gas_state(0)?;
-    let (r, _) = run.gas_state(1)?;
-    let ex = Riemann::solve(l, r, g)?;
+    let (d, t, ex) = run.riemann_end()?;
     let s = line(&d, -0.6, 0.6);
     let rho_star = ex.sample(ex.u_star).rho;
     let centre = line(&d, -0.1, 0.1);
@@ -618,11 +612,7 @@ const SOD2D_ECHECK: f64 = 0.1;
 const SOD2D_SPACING: f64 = 0.005;
 
 fn sod2d(run: &Run) -> Result<Vec<Row>, Fail> {
-    let d = run.last_dump()?;
-    let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
-    let (l, g) = run.gas_state(0)?;
-    let (r, _) = run.gas_state(1)?;
-    let ex = Riemann::solve(l, r, g)?;
+    let (d, t, ex) = run.riemann_end()?;
     // bin in x, two spacings wide: the mean of ρ and of the exact ρ at the same particles
     let bw = 2.0 * SOD2D_SPACING;
     let nb = (1.0 / bw).round() as usize;
@@ -649,9 +639,10 @@ fn sod2d(run: &Run) -> Result<Vec<Row>, Fail> {
     let brho: Vec<f64> = bins.iter().map(|b| b.1).collect();
     let xs_exact = right_shock_speed(&ex) * t;
     let star_r = ex.at(0.0, t, 0.5 * xs_exact).rho;
-    let xs = front(&bx, &brho, r.rho, star_r, true).ok_or(Fail("no shock".into()))?;
+    let xs = front(&bx, &brho, ex.right.rho, star_r, true).ok_or(Fail("no shock".into()))?;
     // the plateaus: middle 60 % between the rarefaction tail and the contact, and the contact and the shock
     let xc = ex.u_star * t;
+    let (g, l) = (ex.gamma, ex.left);
     let c_l = (g * l.p / l.rho).sqrt();
     let tail = (ex.u_star - c_l * (ex.p_star / l.p).powf((g - 1.0) / (2.0 * g))) * t;
     let window = |a: f64, b: f64| {
