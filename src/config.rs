@@ -392,6 +392,7 @@ fn cylindrical_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, Stri
         ("alt_pressure_term", q.alt_pressure_term),
         ("x_sph", q.x_sph),
         ("visc_switch", q.visc_switch),
+        ("gradient_kind", q.gradient_kind != "kernel"),
         ("av_g1", q.av_g1 != 0.0),
         ("av_g2", q.av_g2 != 0.0),
         ("av_cond", q.av_cond != 0.0),

@@ -300,6 +300,13 @@ pub fn evaluate(
         // options (config.rs), so nothing composes with it
         let mut rows = if cfg.geometry.is_cylindrical() {
             family::force_pass(&hydro::rz::HydroRz::of(&cfg.hydro), &ctx)
+        } else if let Some(weight) = cfg.hydro.gradient {
+            let iad = hydro::iad::HydroIad {
+                base: cfg.hydro,
+                weight,
+                kernel: &cfg.kernel,
+            };
+            pass_fix(&iad, cfg, &ctx)
         } else {
             pass_fix(cfg.hydro, cfg, &ctx)
         };

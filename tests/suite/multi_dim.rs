@@ -117,7 +117,7 @@ fn binned_l1_rho(d: &sphc::dump::LoadedDump) -> f64 {
 #[test]
 #[ignore]
 fn sod2d_axis_ratio() {
-    let sets: [(&str, &str); 6] = [
+    let sets: [(&str, &str); 8] = [
         ("defaults", ""),
         ("visc_switch", "visc_switch = true"),
         ("cd", "visc_switch = true\n visc_switch_kind = cd"),
@@ -127,6 +127,8 @@ fn sod2d_axis_ratio() {
             "visc_switch = true\n visc_switch_kind = cd\n visc_shear_limiter = true",
         ),
         ("balsara", "balsara = true"),
+        ("iad", "gradient_kind = iad"),
+        ("corrected", "gradient_kind = corrected"),
     ];
     println!("| spacing cm | options | 2D binned L1 ρ | 1D binned L1 ρ | ratio | 2D wall s |");
     println!("|---|---|---|---|---|---|");
@@ -272,6 +274,47 @@ fn sod2d_at_one_spacing_is_worse_than_the_default() {
         "default h: {}",
         worst(&default)
     );
+}
+
+/// `gradient_kind = corrected` (docs/physics.md, "Linearly exact
+/// gradients"): shock position within 0.25 % of exact (measured +0.10 %;
+/// the kernel gradient's −0.51 % fails it).
+const SOD2D_CORRECTED_SHOCK_REL: f64 = 0.0025;
+/// ... and both star plateaus within 0.4 % of p* (measured +0.12 %,
+/// +0.14 %; the kernel gradient's +0.60 % on the right plateau fails it).
+const SOD2D_CORRECTED_STAR_P_REL: f64 = 0.004;
+
+/// The 2D tube with linearly exact gradients follows the exact solution
+/// more closely than the kernel form does (the bounds above fail for it),
+/// and keeps the default test's L1 bounds, mass and energy.
+#[test]
+fn sod2d_with_corrected_gradients_is_closer_to_exact() {
+    let r = sod2d(
+        &[(
+            "    dimension = 2\n",
+            "    dimension = 2\n    gradient_kind = corrected\n",
+        )],
+        "sod2d-corrected",
+    );
+    let (lr, lu, lp) = r.l1;
+    assert!(
+        lr < SOD2D_L1_RHO && lu < SOD2D_L1_U && lp < SOD2D_L1_P,
+        "L1 {:?}",
+        r.l1
+    );
+    let (xs, xs_exact) = r.shock;
+    assert!(
+        ((xs - xs_exact) / xs_exact).abs() < SOD2D_CORRECTED_SHOCK_REL,
+        "shock {xs} vs {xs_exact}"
+    );
+    for p in [r.star_p.0, r.star_p.1] {
+        let rel = (p - r.exact_p_star) / r.exact_p_star;
+        assert!(
+            rel.abs() < SOD2D_CORRECTED_STAR_P_REL,
+            "star p {p}: {rel:+.3e}"
+        );
+    }
+    assert!(r.y_spread < SOD2D_Y_SPREAD, "spread {}", r.y_spread);
 }
 
 // ---- 3D Sedov blast ----------------------------------------------------

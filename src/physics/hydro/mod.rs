@@ -10,6 +10,7 @@
 
 pub mod cd;
 pub mod diffusion;
+pub mod iad;
 pub mod pair;
 mod params;
 pub mod pstab;
@@ -45,6 +46,9 @@ pub struct Hydro {
     /// The viscosity switch (switch.rs): each side's viscosity factor is
     /// scaled by its α / α_max; None = off (α = av_alpha everywhere).
     pub switch: Option<switch::ViscSwitch>,
+    /// `gradient_kind = corrected | iad`: the pair forces with linearly
+    /// exact gradients of that weight (iad.rs); None = the kernel gradient.
+    pub gradient: Option<iad::Weight>,
 }
 
 impl Hydro {
@@ -74,6 +78,7 @@ impl Hydro {
                     switch::Kind::MorrisMonaghan
                 },
             }),
+            gradient: iad::Weight::of(&q.gradient_kind),
         }
     }
 }
@@ -88,6 +93,23 @@ pub struct Acc {
     visc: f64,
     /// Entry (real or ghost) of the largest viscosity.
     visc_j: u32,
+}
+
+impl Acc {
+    /// Add one pair's terms (entry `j`).
+    #[inline]
+    fn add(&mut self, tm: &pair::PairTerms, j: usize) {
+        self.dv += tm.dv;
+        self.de += tm.de;
+        self.drho += tm.drho;
+        if tm.mu > self.mu_max {
+            self.mu_max = tm.mu;
+        }
+        if tm.visc > self.visc {
+            self.visc = tm.visc;
+            self.visc_j = j as u32;
+        }
+    }
 }
 
 impl Family for Hydro {
@@ -137,17 +159,7 @@ impl Family for Hydro {
 
     #[inline]
     fn pair(&self, a: &Side, b: &Side, g: &PairGeom, j: usize, out: &mut Acc) {
-        let tm = hydro_pair(a, b, g, &self.pair);
-        out.dv += tm.dv;
-        out.de += tm.de;
-        out.drho += tm.drho;
-        if tm.mu > out.mu_max {
-            out.mu_max = tm.mu;
-        }
-        if tm.visc > out.visc {
-            out.visc = tm.visc;
-            out.visc_j = j as u32;
-        }
+        out.add(&hydro_pair(a, b, g, &self.pair), j);
     }
 
     fn finish(&self, i: usize, o: &Acc, ctx: &Ctx, row: &mut Row) {

@@ -9,6 +9,8 @@ const NONNEG: Option<Bound> = Some(Bound::Incl(0.0));
 const POS: Option<Bound> = Some(Bound::Excl(0.0));
 /// The sources of `visc_switch` (switch.rs).
 const SWITCH_KINDS: &[&str] = &["mm", "cd"];
+/// The gradients of the pair forces (iad.rs).
+const GRADIENT_KINDS: &[&str] = &["kernel", "corrected", "iad"];
 
 crate::param_table! {
     /// Parameters of the hydro family.
@@ -28,6 +30,7 @@ crate::param_table! {
     visc_switch_kind: String = "mm", Kind::Choice(SWITCH_KINDS), "", [None, None], "§1.3", "Source of visc_switch: mm (Morris & Monaghan 1997, from -div v) or cd (Cullen & Dehnen 2010, from the time derivative of div v with their limiter; alpha rises at once to alpha_loc and decays over h/(visc_decay v_sig)) (sphc extension).";
     visc_alpha_min: f64 = 0.1, Kind::Real, "", [NONNEG, None], "§1.3", "Floor of the switched viscosity coefficient (visc_switch).";
     visc_decay: f64 = 0.1, Kind::Real, "", [POS, None], "§1.3", "Decay rate l of the switched coefficient, d alpha/dt = -(alpha - alpha_min) l c/h + ... (visc_switch).";
+    gradient_kind: String = "kernel", Kind::Choice(GRADIENT_KINDS), "", [None, None], "§1.3", "Gradient of the pressure and viscosity forces and the energy equation: kernel (the kernel gradient, eqs 4, 5, 7), corrected (the kernel gradient renormalised by each particle's matrix, Randles & Libersky 1996) or iad (the integral approach, Garcia-Senz et al. 2012); the last two are exact for linear fields on any particle set, conserve momentum and energy, and angular momentum to the run's accuracy (sphc extension; Cartesian geometry).";
     av_cond: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.3", "Price (2008) artificial conductivity alpha_u on every pair, signal speed sqrt(|P_i - P_j|/rho) (sphc extension; 0 = off, 1 is Price's value).";
     p_offset: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.3", "Pressure offset for liquid equilibria (0.1 recommended when used).";
     pstab: bool = false, Kind::Bool, "", [None, None], "§1.3", "Monaghan pressure stabilisation.";
