@@ -1474,6 +1474,19 @@ fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
             spans.insert(format!("region/{name}/{p}"), s.clone());
         }
     }
+    // linearly exact gradients measure worse than the kernel's in 1D
+    // (docs/validation.md, "Linearly exact gradients"): say so where set
+    if dim == 1 && pr.hydro.gradient_kind != "kernel" && !pr.cylindrical {
+        if let Some(span) = spans.get("gradient_kind") {
+            warnings.push(ProblemWarning {
+                span: span.clone(),
+                message: format!(
+                    "`gradient_kind = {}` in 1D: on a 1D lattice the kernel gradient is already nearly exact for linear fields, and this option measured worse on the shock tubes (L1 of density x2 on shock.inp, x10 on blast.inp; docs/validation.md); it is meant for 2D and 3D",
+                    pr.hydro.gradient_kind
+                ),
+            });
+        }
+    }
     let mut builds = Vec::new();
     for b in &d.blocks {
         let Some(ri) = regions.iter().position(|r| r.name == b.name) else {

@@ -657,7 +657,7 @@ fn cd_switch_keeps_the_shock_tube() {
 const R_GAS: f64 = 8.317e7;
 
 /// Option sets of the table: (label, deck lines).
-const OPTION_SETS: [(&str, &str); 9] = [
+const OPTION_SETS: [(&str, &str); 11] = [
     ("defaults", ""),
     ("cd", "visc_switch = true\n visc_switch_kind = cd"),
     (
@@ -676,6 +676,8 @@ const OPTION_SETS: [(&str, &str); 9] = [
         "switch+cond+g",
         "visc_switch = true\n av_cond = 1\n av_g1 = 1\n av_g2 = 1",
     ),
+    ("corrected", "gradient_kind = corrected"),
+    ("corrected+cond", "gradient_kind = corrected\n av_cond = 1"),
 ];
 
 /// One 1D Riemann deck: (L1 ρ, L1 u, L1 e) volume-weighted over |x − x0| <
