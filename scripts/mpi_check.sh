@@ -70,9 +70,20 @@ deck sedov3d sedov3d.inp 's/do_shell 0.02 0.24/do_shell 0.02 0.12/' 's/max_time 
 deck rotrod rotrod.inp 's|dx = 0.1/6|dx = 0.1/4|' 's/max_time = 2.0e-4/max_time = 2.0e-5/' \
     's/restart_dumps = 20/restart_dumps = 4/'
 
-for d in sod2d sedov3d rotrod; do
+# the hydro options whose per-particle pre-passes are shared among the
+# ranks too (Balsara, the shear limiter, Cullen & Dehnen's two passes) and
+# the options of the other split phases (XSPH, thermal diffusion, the
+# switch's rate, total_energy's combine, pstab)
+deck opts1 sod2d.inp 's/max_time = 1.5e-6/max_time = 1.e-7/' \
+    's/    smooth_vars = 1/    smooth_vars = 1\n    balsara\n    x_sph\n    visc_switch\n    total_energy\n    av_g1 = 0.5\n    av_g2 = 0.5/'
+deck opts2 sod2d.inp 's/max_time = 1.5e-6/max_time = 1.e-7/' \
+    's/    smooth_vars = 1/    smooth_vars = 1\n    visc_switch\n    visc_switch_kind = cd\n    visc_shear_limiter\n    pstab/'
+
+for d in sod2d sedov3d rotrod opts1 opts2; do
     "$SERIAL" -q i "$work/$d.inp" "$work/$d-serial" >/dev/null 2>&1
-    for n in 1 2 4; do
+    ranks="1 2 4"
+    case $d in opts*) ranks="2 4" ;; esac
+    for n in $ranks; do
         mpi "$n" i "$work/$d.inp" "$work/$d-n$n" >/dev/null 2>"$work/$d-n$n.err" || fail "$d on $n ranks exited $?"
         # the ranks really were one run of n (not n serial copies)
         if [ "$n" -gt 1 ] && ! grep -q "MPI run on $n ranks" "$work/$d-n$n.err"; then

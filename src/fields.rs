@@ -371,26 +371,31 @@ macro_rules! particle_store {
             }
             /// `out = y + dt Σ c_k r_k`, field by field; `sel` picks the rates
             /// out of whatever carries them.
+            /// Only the particles of `range` are computed (an MPI rank's
+            /// share, `crate::parallel`); the others are left as they were.
             pub fn combine<T: Sync>(
                 y: &$E,
                 dt: f64,
                 terms: &[(f64, &T)],
                 sel: fn(&T) -> &$R,
                 out: &mut $E,
+                range: std::ops::Range<usize>,
             ) {
-                $( $crate::fields::combine_field(&y.$e, dt, terms, |t| &sel(t).$er, &mut out.$e); )*
+                $( $crate::fields::combine_field(&y.$e, dt, terms, |t| &sel(t).$er, &mut out.$e, range.clone()); )*
             }
             /// The step-error norm (largest over particles and fields) of the
-            /// error combination `dt Σ e_k r_k`; `cs` scales velocities and energies.
+            /// error combination `dt Σ e_k r_k`; `cs` scales velocities and
+            /// energies. Over the particles of `range` (an MPI rank's share).
             pub fn error_norm<T: Sync>(
                 y: &$E,
                 dt: f64,
                 terms: &[(f64, &T)],
                 sel: fn(&T) -> &$R,
                 cs: &[f64],
+                range: std::ops::Range<usize>,
             ) -> f64 {
                 use rayon::prelude::*;
-                (0..y.len())
+                range
                     .into_par_iter()
                     .with_min_len($crate::fields::MIN_CHUNK)
                     .map(|i| {
@@ -424,6 +429,18 @@ macro_rules! particle_store {
             }
         }
 
+        impl $crate::parallel::Fields for $E {
+            fn visit_fields(&mut self, v: &mut impl $crate::parallel::FieldVisitor) {
+                $( v.visit(&mut self.$e); )*
+            }
+        }
+
+        impl $crate::parallel::Fields for $R {
+            fn visit_fields(&mut self, v: &mut impl $crate::parallel::FieldVisitor) {
+                $( v.visit(&mut self.$er); )*
+            }
+        }
+
         impl $R {
             /// Zero rates shaped like `y` (an empty optional field stays empty).
             pub fn zeros_like(y: &$E) -> Self {
@@ -443,6 +460,14 @@ macro_rules! particle_store {
             $( $(#[$dm])* pub $d: Vec<$dt>, )*
             $( $(#[$tm])* pub $t: Vec<$tt>, )*
             $( $(#[$xm])* pub $x: Vec<$xt>, )*
+        }
+
+        impl $crate::parallel::Fields for $D {
+            fn visit_fields(&mut self, v: &mut impl $crate::parallel::FieldVisitor) {
+                $( v.visit(&mut self.$d); )*
+                $( v.visit(&mut self.$t); )*
+                $( v.visit(&mut self.$x); )*
+            }
         }
 
         /// Everything the code knows about the particles.
@@ -651,22 +676,29 @@ macro_rules! particle_store {
     };
 }
 
-/// `out = base + dt Σ c_k r_k` for one field.
+/// `out = base + dt Σ c_k r_k` for one field, on the particles of `range`.
 pub fn combine_field<T, R: Sync>(
     base: &[T],
     dt: f64,
     terms: &[(f64, &R)],
     sel: impl Fn(&R) -> &Vec<T> + Sync,
     out: &mut Vec<T>,
+    range: std::ops::Range<usize>,
 ) where
     T: Copy + Default + Send + Sync + std::ops::AddAssign + std::ops::Mul<f64, Output = T>,
 {
     use rayon::prelude::*;
     out.resize(base.len(), T::default());
-    out.par_iter_mut()
+    if base.is_empty() {
+        return;
+    }
+    let start = range.start;
+    out[range]
+        .par_iter_mut()
         .enumerate()
         .with_min_len(MIN_CHUNK)
-        .for_each(|(i, o)| {
+        .for_each(|(k, o)| {
+            let i = start + k;
             let mut acc = base[i];
             for (c, r) in terms {
                 acc += sel(r)[i] * (dt * c);

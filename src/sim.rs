@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 pub use crate::config::RunSpec;
 use crate::output::{Output, OutputError};
+use crate::parallel::Split;
 use crate::particles::{Evolved, Particles};
 use crate::physics::{evaluate, Consts, Evaluation, PhysicsConfig, PhysicsError, Scratch};
 pub use crate::state::{RunState, Totals};
@@ -63,15 +64,25 @@ impl System for Rhs<'_> {
         r
     }
 
+    // each rank combines its share of the particles; the gather gives
+    // every rank the whole new state (crate::parallel)
     fn combine(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)], out: &mut Evolved) {
-        Evolved::combine(y, dt, terms, |r| &r.rates, out);
+        let split = Split::even(y.len());
+        Evolved::combine(y, dt, terms, |r| &r.rates, out, split.mine());
         if self.cfg.total_energy {
-            internal_from_total(out);
+            internal_from_total(out, split.mine());
         }
+        split.gather_fields(out);
     }
 
+    // the largest error of each rank's share, then the largest of the
+    // ranks' (a max is exact in any order)
     fn error_norm(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)]) -> f64 {
-        Evolved::error_norm(y, dt, terms, |r| &r.rates, self.cs)
+        let split = Split::even(y.len());
+        let mine = Evolved::error_norm(y, dt, terms, |r| &r.rates, self.cs, split.mine());
+        crate::parallel::all_parts(mine)
+            .into_iter()
+            .fold(0.0, f64::max)
     }
 
     fn physics_dt(&self, r: &Evaluation) -> f64 {
@@ -79,12 +90,14 @@ impl System for Rhs<'_> {
     }
 }
 
-/// `total_energy`: e = etot − v²/2, the internal energy every stage sees.
-fn internal_from_total(y: &mut Evolved) {
+/// `total_energy`: e = etot − v²/2, the internal energy every stage sees,
+/// for the particles of `range`.
+fn internal_from_total(y: &mut Evolved, range: std::ops::Range<usize>) {
     let Evolved { e, etot, v, .. } = y;
-    e.par_iter_mut()
-        .zip(etot.par_iter())
-        .zip(v.par_iter())
+    e[range.clone()]
+        .par_iter_mut()
+        .zip(etot[range.clone()].par_iter())
+        .zip(v[range].par_iter())
         .with_min_len(crate::fields::MIN_CHUNK)
         .for_each(|((e, &et), v)| *e = et - 0.5 * v.norm_squared());
 }
@@ -299,7 +312,8 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
     // it (etot − v²/2, which may differ from e in the last bit)
     p.set_total_energy(cfg.total_energy);
     if cfg.total_energy {
-        internal_from_total(&mut p.s);
+        let n = p.len();
+        internal_from_total(&mut p.s, 0..n);
     }
     // the derived fields of the initial state, as the run will compute them
     let ev = evaluate(cfg, consts(p), 0.0, &p.s, &mut scratch, timers)?;

@@ -18,8 +18,10 @@
 
 use std::ops::Range;
 
+pub mod decomp;
 #[cfg(feature = "mpi")]
 pub mod ranks;
+pub mod sum;
 
 /// This process's rank (0 without MPI).
 #[inline]
@@ -90,6 +92,48 @@ impl Exchange for nalgebra::Vector3<f64> {
     }
 }
 
+impl Exchange for i32 {
+    const WORDS: usize = 1;
+    fn pack(&self, out: &mut Vec<u64>) {
+        out.push(*self as u32 as u64);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        w[0] as u32 as i32
+    }
+}
+
+impl Exchange for usize {
+    const WORDS: usize = 1;
+    fn pack(&self, out: &mut Vec<u64>) {
+        out.push(*self as u64);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        w[0] as usize
+    }
+}
+
+impl Exchange for nalgebra::Matrix3<f64> {
+    const WORDS: usize = 9;
+    fn pack(&self, out: &mut Vec<u64>) {
+        out.extend(self.iter().map(|c| c.to_bits()));
+    }
+    fn unpack(w: &[u64]) -> Self {
+        nalgebra::Matrix3::from_iterator(w[..9].iter().map(|&b| f64::from_bits(b)))
+    }
+}
+
+/// Something with per-particle arrays (a structure of arrays: the evolved
+/// state, its rates, the derived fields) that can hand each of them, in
+/// turn, to a [`FieldVisitor`]; an empty (switched-off) array is visited too.
+pub trait Fields {
+    fn visit_fields(&mut self, v: &mut impl FieldVisitor);
+}
+
+/// What is done to each per-particle array of a [`Fields`].
+pub trait FieldVisitor {
+    fn visit<T: Exchange + Copy>(&mut self, field: &mut Vec<T>);
+}
+
 /// How one pass over particles 0..n is shared among the ranks: rank r
 /// computes `bounds[r]..bounds[r + 1]`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -145,6 +189,52 @@ impl Split {
             local
         }
     }
+}
+
+impl Split {
+    /// The split of 0..n in equal counts (a pass whose cost per particle
+    /// does not depend on its neighbours: the EOS, assemble, the stepper).
+    pub fn even(n: usize) -> Split {
+        Split::of(n, |_| 0)
+    }
+
+    /// `full` (n values of which only [`Split::mine`] were computed here)
+    /// with every rank's values in place; an empty array stays empty.
+    pub fn gather_in_place<T: Exchange + Copy>(&self, full: &mut Vec<T>) {
+        if self.parts() == 1 || full.is_empty() {
+            return;
+        }
+        let mine = full[self.mine()].to_vec();
+        *full = self.gather(mine);
+    }
+
+    /// Every per-particle array of `f` gathered in place
+    /// ([`Split::gather_in_place`]).
+    pub fn gather_fields(&self, f: &mut impl Fields) {
+        struct G<'a>(&'a Split);
+        impl FieldVisitor for G<'_> {
+            fn visit<T: Exchange + Copy>(&mut self, field: &mut Vec<T>) {
+                self.0.gather_in_place(field);
+            }
+        }
+        if self.parts() > 1 {
+            f.visit_fields(&mut G(self));
+        }
+    }
+}
+
+/// One value from every rank, in rank order (a partial reduction each rank
+/// computed over its range; folding them in rank order is a reduction in a
+/// fixed order). Without MPI: `vec![local]`.
+pub fn all_parts<T: Exchange>(local: T) -> Vec<T> {
+    if size() == 1 {
+        return vec![local];
+    }
+    let split = Split {
+        bounds: (0..=size()).collect(),
+        rank: rank(),
+    };
+    split.gather(vec![local])
 }
 
 /// Bounds 0 = b_0 ≤ b_1 ≤ … ≤ b_parts = n that share Σ (cost(i) + 1) as

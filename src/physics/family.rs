@@ -159,15 +159,49 @@ impl<F: Family> Family for &F {
     }
 }
 
+/// The rows of one rank's share of the real particles: `rows[k]` is the row
+/// of particle `split.mine().start + k` (all of them without MPI).
+#[derive(Debug, Clone)]
+pub struct Rows {
+    pub split: Split,
+    pub rows: Vec<Row>,
+}
+
+/// The split of the real particles a pair pass shares among the ranks:
+/// balanced by the candidate counts, the same on every rank and for every
+/// pass of one evaluation.
+pub fn pair_split(nb: &Neighbourhood) -> Split {
+    Split::of(nb.n, |i| nb.candidates(i))
+}
+
+/// `f(i)` of every real particle (a family's per-particle pre-pass over
+/// its neighbours, as Balsara's factors): each rank computes its share
+/// ([`pair_split`]) and the gather gives every rank every value.
+pub fn per_real<T, F>(nb: &Neighbourhood, f: F) -> Vec<T>
+where
+    T: crate::parallel::Exchange + Send,
+    F: Fn(usize) -> T + Sync + Send,
+{
+    let split = pair_split(nb);
+    let mine = split
+        .mine()
+        .into_par_iter()
+        .with_min_len(MIN_CHUNK)
+        .map(f)
+        .collect();
+    split.gather(mine)
+}
+
 /// The fused neighbour loop: every real particle gathers the pair terms of
 /// family `fam` over its neighbours in index order (no scatter, so the
 /// result does not depend on the number of threads), then its row. In an
-/// MPI run each rank computes the rows of its share of the particles and
-/// the gather gives every rank every row (`crate::parallel`).
-pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Vec<Row> {
+/// MPI run each rank computes the rows of its share of the particles
+/// ([`pair_split`]); they stay there for `assemble`, whose results are
+/// gathered (`physics::assemble`).
+pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Rows {
     let sides = fam.sides(ctx);
-    let split = Split::of(ctx.nb.n, |i| ctx.nb.candidates(i));
-    let mine = split
+    let split = pair_split(&ctx.nb);
+    let rows = split
         .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
@@ -181,5 +215,5 @@ pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Vec<Row> {
             row
         })
         .collect();
-    split.gather(mine)
+    Rows { split, rows }
 }

@@ -34,7 +34,7 @@ use crate::particles::{Derived, Evolved, Rates, Vec3};
 use crate::timers::{Phase as T, Timers};
 
 pub use crate::fields::MIN_CHUNK;
-pub use family::{Ctx, Family, Row};
+pub use family::{Ctx, Family, Row, Rows};
 pub use geometry::Geometry;
 pub use hydro::Hydro;
 pub use neighbours::{Neighbourhood, Scratch, SKIN};
@@ -122,6 +122,45 @@ pub struct StageDiag {
     /// Largest viscosity and the pair (i, j) where it occurs (indices; j may be a ghost's source).
     pub visc_max: f64,
     pub visc_pair: (usize, usize),
+}
+
+impl StageDiag {
+    /// The limits of no particle (infinite steps, no viscosity).
+    pub fn none() -> StageDiag {
+        StageDiag {
+            dt_hy: f64::INFINITY,
+            dt_hy2: f64::INFINITY,
+            dt_fl: f64::INFINITY,
+            ..Default::default()
+        }
+    }
+
+    /// The limits of two consecutive index ranges, `self` the earlier, as
+    /// one pass over both finds them (`assemble`): the smaller step wins and
+    /// an equal one keeps the earlier particle; the second hydro step is the
+    /// smallest of all but the winner's; the largest viscosity keeps the
+    /// earlier pair on a tie. Minima and maxima are exact, so merging the
+    /// ranks' partial limits in rank order gives the serial ones.
+    pub fn merge(self, later: StageDiag) -> StageDiag {
+        let (a, b) = (self, later);
+        let mut m = a;
+        if b.dt_hy < a.dt_hy {
+            m.dt_hy = b.dt_hy;
+            m.i_hy = b.i_hy;
+            m.dt_hy2 = a.dt_hy.min(b.dt_hy2);
+        } else {
+            m.dt_hy2 = a.dt_hy2.min(b.dt_hy);
+        }
+        if b.dt_fl < a.dt_fl {
+            m.dt_fl = b.dt_fl;
+            m.i_fl = b.i_fl;
+        }
+        if b.visc_max > a.visc_max {
+            m.visc_max = b.visc_max;
+            m.visc_pair = b.visc_pair;
+        }
+        m
+    }
 }
 
 /// Rates with the derived fields and diagnostics of the state they were evaluated at.
@@ -306,7 +345,8 @@ pub fn evaluate(
         if let Some(diff) = &cfg.diffusion {
             timers.start(T::ThmDiff);
             let extra = family::force_pass(diff, &ctx);
-            for (r, x) in rows.iter_mut().zip(&extra) {
+            debug_assert_eq!(extra.split, rows.split);
+            for (r, x) in rows.rows.iter_mut().zip(&extra.rows) {
                 r.de += x.de;
                 r.dt = r.dt.min(x.dt);
             }
@@ -338,7 +378,9 @@ pub fn evaluate(
                 }
                 None => f.evaluate(&view, &d.cs, b, &cfg.kernel),
             };
-            for (row, x) in rows.iter_mut().zip(&extra) {
+            // every rank computes every bond (docs/mpi.md); its rows join
+            // the rank's share of the pair rows
+            for (row, x) in rows.rows.iter_mut().zip(&extra[rows.split.mine()]) {
                 row.dv += x.dv;
                 row.de += x.de;
                 row.dt = row.dt.min(x.dt);
@@ -374,19 +416,19 @@ pub fn evaluate(
 // The fused loop with the families a deck turns on, composed in a fixed
 // order (hydro, pstab/p_offset, XSPH, viscosity switch), monomorphised: a
 // family that is off is not in the loop.
-fn pass_fix<F: Family>(base: F, cfg: &PhysicsConfig, ctx: &Ctx) -> Vec<Row> {
+fn pass_fix<F: Family>(base: F, cfg: &PhysicsConfig, ctx: &Ctx) -> Rows {
     match &cfg.pressure_fix {
         None => pass_xsph(base, cfg, ctx),
         Some(f) => pass_xsph((base, f), cfg, ctx),
     }
 }
-fn pass_xsph<F: Family>(base: F, cfg: &PhysicsConfig, ctx: &Ctx) -> Vec<Row> {
+fn pass_xsph<F: Family>(base: F, cfg: &PhysicsConfig, ctx: &Ctx) -> Rows {
     match &cfg.xsph {
         None => pass_switch(base, cfg, ctx),
         Some(x) => pass_switch((base, x), cfg, ctx),
     }
 }
-fn pass_switch<F: Family>(base: F, cfg: &PhysicsConfig, ctx: &Ctx) -> Vec<Row> {
+fn pass_switch<F: Family>(base: F, cfg: &PhysicsConfig, ctx: &Ctx) -> Rows {
     match &cfg.hydro.switch {
         None => family::force_pass(&base, ctx),
         Some(sw) => family::force_pass(&(base, sw), ctx),
@@ -402,7 +444,10 @@ fn equation_of_state(
     s: &Evolved,
     rho: Vec<f64>,
 ) -> Result<Derived, PhysicsError> {
-    let thermo: Vec<_> = (0..s.len())
+    // each rank's share; the gather gives every rank every particle's
+    let split = Split::even(s.len());
+    let thermo: Vec<_> = split
+        .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
         .map(|i| {
@@ -416,11 +461,11 @@ fn equation_of_state(
         .collect();
     let d = Derived {
         rho,
-        p: thermo.iter().map(|th| th.p).collect(),
-        t: thermo.iter().map(|th| th.t).collect(),
-        cs: thermo.iter().map(|th| th.cs).collect(),
-        phase: thermo.iter().map(|th| th.phase.code()).collect(),
-        eos_hist: thermo.iter().map(|th| th.hist).collect(),
+        p: split.gather(thermo.iter().map(|th| th.p).collect()),
+        t: split.gather(thermo.iter().map(|th| th.t).collect()),
+        cs: split.gather(thermo.iter().map(|th| th.cs).collect()),
+        phase: split.gather(thermo.iter().map(|th| th.phase.code()).collect()),
+        eos_hist: split.gather(thermo.iter().map(|th| th.hist).collect()),
         ..Default::default()
     };
     for i in 0..s.len() {
@@ -441,7 +486,11 @@ fn equation_of_state(
     Ok(d)
 }
 
-/// Rates, the derived diagnostics and the step limits from the rows.
+/// Rates, the derived diagnostics and the step limits from the rows. Each
+/// rank assembles the particles of its rows' share; the rates and
+/// diagnostic fields are then gathered, and the step limits merged from the
+/// ranks' partial ones in rank order ([`StageDiag::merge`]: exactly the
+/// serial minima and their particles).
 fn assemble(
     c: Consts,
     xsph: bool,
@@ -449,20 +498,17 @@ fn assemble(
     h_cap: &[f64],
     s: &Evolved,
     d: &mut Derived,
-    rows: &[Row],
+    rows: &Rows,
 ) -> (Rates, StageDiag) {
     let n = s.len();
     let mut rates = Rates::zeros_like(s);
-    let mut diag = StageDiag {
-        dt_hy: f64::INFINITY,
-        dt_hy2: f64::INFINITY,
-        dt_fl: f64::INFINITY,
-        ..Default::default()
-    };
-    d.art_visc = Vec::with_capacity(n);
-    d.rhodelv = Vec::with_capacity(n);
-    d.a = Vec::with_capacity(n);
-    for (i, o) in rows.iter().enumerate() {
+    let mut diag = StageDiag::none();
+    d.art_visc = vec![0.0; n];
+    d.rhodelv = vec![0.0; n];
+    d.a = vec![Vec3::zeros(); n];
+    let start = rows.split.mine().start;
+    for (k, o) in rows.rows.iter().enumerate() {
+        let i = start + k;
         // the body force (§3.15) joins the hydro's acceleration; without
         // gravity the row is used as it stands (no added zero)
         let dv = match gravity {
@@ -508,9 +554,9 @@ fn assemble(
             // step conserves Σ m (e + v²/2) as it conserves any linear sum
             rates.detot[i] = rates.de[i] + s.v[i].dot(&rates.dv[i]);
         }
-        d.art_visc.push(o.visc);
-        d.rhodelv.push(-o.drho);
-        d.a.push(dv);
+        d.art_visc[i] = o.visc;
+        d.rhodelv[i] = -o.drho;
+        d.a[i] = dv;
         let dt_hy = (s.h[i] / (d.cs[i] + o.mu_max)).min(o.dt);
         if dt_hy < diag.dt_hy {
             diag.dt_hy2 = diag.dt_hy;
@@ -531,6 +577,16 @@ fn assemble(
             diag.visc_max = o.visc;
             diag.visc_pair = (i, o.visc_j);
         }
+    }
+    let split = &rows.split;
+    if split.parts() > 1 {
+        split.gather_fields(&mut rates);
+        split.gather_in_place(&mut d.art_visc);
+        split.gather_in_place(&mut d.rhodelv);
+        split.gather_in_place(&mut d.a);
+        diag = crate::parallel::all_parts(diag)
+            .into_iter()
+            .fold(StageDiag::none(), StageDiag::merge);
     }
     (rates, diag)
 }

@@ -32,11 +32,10 @@
 //! (2) ∇·a (a of the ghosts imaged by their boundaries) and R.
 
 use nalgebra::Matrix3;
-use rayon::prelude::*;
 
-use crate::fields::MIN_CHUNK;
+use crate::parallel::Exchange;
 use crate::particles::Vec3;
-use crate::physics::family::Ctx;
+use crate::physics::family::{per_real, Ctx};
 
 use super::shear::{div_and_shear, limiter, GradientSums};
 
@@ -87,72 +86,90 @@ struct First {
     vsig: f64,
 }
 
+// Pass 1 crosses ranks as its 14 words, bit for bit (every field named).
+impl Exchange for First {
+    const WORDS: usize = 14;
+    fn pack(&self, out: &mut Vec<u64>) {
+        let First {
+            grad,
+            div,
+            acc,
+            vsig,
+        } = *self;
+        grad.pack(out);
+        div.pack(out);
+        acc.pack(out);
+        vsig.pack(out);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        First {
+            grad: Exchange::unpack(&w[0..9]),
+            div: f64::from_bits(w[9]),
+            acc: Exchange::unpack(&w[10..13]),
+            vsig: f64::from_bits(w[13]),
+        }
+    }
+}
+
 /// The switch's `Local` of every real particle (two extra neighbour passes).
 pub fn locals(ctx: &Ctx, alpha_max: f64) -> Vec<Local> {
     let (nb, c, d, s) = (ctx.nb, ctx.c, ctx.d, ctx.s);
     let dim = ctx.geometry.dim();
-    let first: Vec<First> = (0..nb.n)
-        .into_par_iter()
-        .with_min_len(MIN_CHUNK)
-        .map(|i| {
-            let mut sums = GradientSums::default();
-            let mut acc = Vec3::zeros();
-            let mut vsig = d.cs[i];
-            let ai = d.p[i] / (d.rho[i] * d.rho[i]);
-            nb.for_each_grad_pair(i, |j, g| {
-                let st = ctx.state(j);
-                let mj = c.m[nb.source(j)];
-                let vij = s.v[i] - nb.velocity(s, j);
-                sums.add(mj / st.rho, -vij, g);
-                acc -= mj * (ai + st.p / (st.rho * st.rho)) * g.grad;
-                let w = vij.dot(&g.dx) / g.r;
-                vsig = vsig.max(0.5 * (d.cs[i] + st.cs) - w.min(0.0));
-            });
-            let grad = sums.gradient(dim);
-            let div = (0..dim).map(|a| grad[(a, a)]).sum();
-            First {
-                grad,
-                div,
-                acc,
-                vsig,
-            }
-        })
-        .collect();
+    // both passes: each MPI rank its share, gathered (family::per_real)
+    let first: Vec<First> = per_real(&nb, |i| {
+        let mut sums = GradientSums::default();
+        let mut acc = Vec3::zeros();
+        let mut vsig = d.cs[i];
+        let ai = d.p[i] / (d.rho[i] * d.rho[i]);
+        nb.for_each_grad_pair(i, |j, g| {
+            let st = ctx.state(j);
+            let mj = c.m[nb.source(j)];
+            let vij = s.v[i] - nb.velocity(s, j);
+            sums.add(mj / st.rho, -vij, g);
+            acc -= mj * (ai + st.p / (st.rho * st.rho)) * g.grad;
+            let w = vij.dot(&g.dx) / g.r;
+            vsig = vsig.max(0.5 * (d.cs[i] + st.cs) - w.min(0.0));
+        });
+        let grad = sums.gradient(dim);
+        let div = (0..dim).map(|a| grad[(a, a)]).sum();
+        First {
+            grad,
+            div,
+            acc,
+            vsig,
+        }
+    });
     let support = nb.support();
-    (0..nb.n)
-        .into_par_iter()
-        .with_min_len(MIN_CHUNK)
-        .map(|i| {
-            let sign = |q: usize| if first[q].div < 0.0 { -1.0 } else { 1.0 };
-            let acc = |j: usize| {
-                let q = nb.source(j);
-                if j < nb.n {
-                    first[q].acc
-                } else {
-                    ctx.boundaries
-                        .ghost_vector(nb.ghosts, j - nb.n, s.x[q], first[q].acc)
-                }
-            };
-            let mut sums = GradientSums::default();
-            nb.for_each_grad_pair(i, |j, g| {
-                let mj = c.m[nb.source(j)];
-                sums.add(mj / ctx.state(j).rho, acc(j) - first[i].acc, g);
-            });
-            let mut r = c.m[i] * nb.w_self(i) * sign(i);
-            nb.for_each_pair(i, |j, dist, h| {
-                let q = nb.source(j);
-                r += c.m[q] * nb.w(dist, h) * sign(q);
-            });
-            let r = r / d.rho[i];
-            let grad_a = sums.gradient(dim);
-            let div_a = (0..dim).map(|a| grad_a[(a, a)]).sum();
-            let a = indicator(&first[i].grad, dim, div_a, r, d.cs[i], s.h[i]);
-            Local {
-                alpha_loc: alpha_loc(alpha_max, support * s.h[i], a, first[i].vsig),
-                vsig: first[i].vsig,
+    per_real(&nb, |i| {
+        let sign = |q: usize| if first[q].div < 0.0 { -1.0 } else { 1.0 };
+        let acc = |j: usize| {
+            let q = nb.source(j);
+            if j < nb.n {
+                first[q].acc
+            } else {
+                ctx.boundaries
+                    .ghost_vector(nb.ghosts, j - nb.n, s.x[q], first[q].acc)
             }
-        })
-        .collect()
+        };
+        let mut sums = GradientSums::default();
+        nb.for_each_grad_pair(i, |j, g| {
+            let mj = c.m[nb.source(j)];
+            sums.add(mj / ctx.state(j).rho, acc(j) - first[i].acc, g);
+        });
+        let mut r = c.m[i] * nb.w_self(i) * sign(i);
+        nb.for_each_pair(i, |j, dist, h| {
+            let q = nb.source(j);
+            r += c.m[q] * nb.w(dist, h) * sign(q);
+        });
+        let r = r / d.rho[i];
+        let grad_a = sums.gradient(dim);
+        let div_a = (0..dim).map(|a| grad_a[(a, a)]).sum();
+        let a = indicator(&first[i].grad, dim, div_a, r, d.cs[i], s.h[i]);
+        Local {
+            alpha_loc: alpha_loc(alpha_max, support * s.h[i], a, first[i].vsig),
+            vsig: first[i].vsig,
+        }
+    })
 }
 
 #[cfg(test)]

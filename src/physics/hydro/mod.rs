@@ -20,9 +20,6 @@ pub mod xsph;
 
 pub use params::{HydroParams, HYDRO_PARAMS};
 
-use rayon::prelude::*;
-
-use crate::fields::MIN_CHUNK;
 use crate::particles::Vec3;
 
 use super::family::{Ctx, Family, Row};
@@ -170,21 +167,18 @@ impl Family for Hydro {
 /// estimates of the divergence and curl (an extra pass, only when asked).
 fn balsara_factors(ctx: &Ctx) -> Vec<f64> {
     let (nb, c, d, s) = (ctx.nb, ctx.c, ctx.d, ctx.s);
-    (0..nb.n)
-        .into_par_iter()
-        .with_min_len(MIN_CHUNK)
-        .map(|i| {
-            let mut div = 0.0;
-            let mut curl = Vec3::zeros();
-            nb.for_each_grad_pair(i, |j, g| {
-                let vji = nb.velocity(s, j) - s.v[i];
-                let mj = c.m[nb.source(j)];
-                div += mj * vji.dot(&g.grad);
-                curl += mj * vji.cross(&g.grad);
-            });
-            let div = (div / d.rho[i]).abs();
-            let curl = curl.norm() / d.rho[i];
-            div / (div + curl + 1e-4 * d.cs[i] / s.h[i])
-        })
-        .collect()
+    // each MPI rank its share, gathered (family::per_real)
+    super::family::per_real(&nb, |i| {
+        let mut div = 0.0;
+        let mut curl = Vec3::zeros();
+        nb.for_each_grad_pair(i, |j, g| {
+            let vji = nb.velocity(s, j) - s.v[i];
+            let mj = c.m[nb.source(j)];
+            div += mj * vji.dot(&g.grad);
+            curl += mj * vji.cross(&g.grad);
+        });
+        let div = (div / d.rho[i]).abs();
+        let curl = curl.norm() / d.rho[i];
+        div / (div + curl + 1e-4 * d.cs[i] / s.h[i])
+    })
 }

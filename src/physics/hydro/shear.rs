@@ -32,9 +32,7 @@
 //! [`MIN_DET`] (else G = A, the plain estimate).
 
 use nalgebra::Matrix3;
-use rayon::prelude::*;
 
-use crate::fields::MIN_CHUNK;
 use crate::particles::Vec3;
 use crate::physics::family::Ctx;
 use crate::physics::geometry::axis_radius;
@@ -158,19 +156,16 @@ fn per_particle(
         };
         m / ctx.state(j).rho
     };
-    (0..nb.n)
-        .into_par_iter()
-        .with_min_len(MIN_CHUNK)
-        .map(|i| {
-            let mut sums = GradientSums::default();
-            nb.for_each_grad_pair(i, |j, g| {
-                sums.add(vol(j), nb.velocity(s, j) - s.v[i], g);
-            });
-            let grad = sums.gradient(dim);
-            let hoop = cylindrical.then(|| s.v[i].x / axis_radius(s.x[i].x, s.h[i]));
-            f(&grad, dim, hoop, d.cs[i], s.h[i])
-        })
-        .collect()
+    // each MPI rank its share, gathered (family::per_real)
+    crate::physics::family::per_real(&nb, |i| {
+        let mut sums = GradientSums::default();
+        nb.for_each_grad_pair(i, |j, g| {
+            sums.add(vol(j), nb.velocity(s, j) - s.v[i], g);
+        });
+        let grad = sums.gradient(dim);
+        let hoop = cylindrical.then(|| s.v[i].x / axis_radius(s.x[i].x, s.h[i]));
+        f(&grad, dim, hoop, d.cs[i], s.h[i])
+    })
 }
 
 #[cfg(test)]
