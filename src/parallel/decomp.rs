@@ -121,7 +121,6 @@ pub fn halo<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tree::{neighbour_lists, Tree};
 
     /// The kernel's support in smoothing lengths (the cubic spline's 2).
     const SUPPORT: f64 = 2.0;
@@ -185,13 +184,23 @@ mod tests {
     #[test]
     fn the_halo_holds_every_neighbour_and_no_more() {
         let (x, h) = cloud(900);
-        let tree = Tree::build(&x, &h, 2);
-        let lists = neighbour_lists(&tree, &x, &h, x.len(), SUPPORT);
+        // the neighbour lists, ascending, by the tree's pair rule
+        // r < support (h_i + h_j)/2
+        let lists: Vec<Vec<u32>> = (0..x.len())
+            .map(|i| {
+                (0..x.len() as u32)
+                    .filter(|&j| {
+                        let j = j as usize;
+                        j != i && (x[i] - x[j]).norm() < SUPPORT * 0.5 * (h[i] + h[j])
+                    })
+                    .collect()
+            })
+            .collect();
         for parts in [2, 3, 4, 8] {
-            let p = Partition::of(&x, 2, parts, |i| lists.of(i).len());
+            let p = Partition::of(&x, 2, parts, |i| lists[i].len());
             let owner = p.owners();
             for r in 0..parts {
-                let halo = halo(&p, &owner, r, |i| lists.of(i));
+                let halo = halo(&p, &owner, r, |i| &lists[i]);
                 assert!(halo.windows(2).all(|w| w[0] < w[1]));
                 let mut near = vec![false; x.len()];
                 for &i in &p.order[p.range(r)] {
