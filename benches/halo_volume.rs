@@ -4,7 +4,7 @@
 //! spacings, sedov3d's 1.2), the particles each rank would receive per
 //! evaluation for 2 to 64 ranks, from the real neighbour lists.
 //!
-//!     cargo run --release --example halo_volume
+//!     cargo bench --bench halo_volume
 //!
 //! Geometry only (no MPI): the counts are those of the lists, exact.
 
