@@ -710,6 +710,7 @@ pub fn boundaries(pr: &Problem, p: &Particles) -> Result<Boundaries, ConfigError
                         depth: SoftReflect::depth_for(dx, h_inp),
                     },
                     far,
+                    spacing: dx,
                 }));
             }
             BoundaryKind::Outflow | BoundaryKind::Inflow => {

@@ -74,7 +74,17 @@ pub struct FarField {
 pub struct Ambient {
     pub layer: SoftReflect,
     pub far: Option<FarField>,
+    /// The setup's lattice spacing next to the face, cm: the width of a
+    /// column of the layer (tangentially) and the spacing of a column with
+    /// a single particle near the face.
+    pub spacing: f64,
 }
+
+/// The normal spacing of a column's first two particles is taken within
+/// these multiples of the setup spacing: a column with a hole (a particle
+/// missing after a crossing, a disordered flow) still gets a layer of
+/// about the flow's density instead of a gap or a pile.
+const SPACING_RANGE: (f64, f64) = (0.5, 2.0);
 
 impl Ambient {
     /// The outward normal's sign along the axis.
@@ -98,6 +108,62 @@ impl Ambient {
     }
 }
 
+impl Ambient {
+    /// The layer of ghosts beyond the face (module documentation): each
+    /// column's first particle repeated outward at its column's spacing.
+    fn column_layer(&self, points: &[Vec3], reach: f64, out: &mut Vec<(usize, Vec3)>) {
+        let axis = self.layer.axis;
+        let dx = self.spacing;
+        let near: Vec<usize> = (0..points.len())
+            .filter(|&k| self.layer.distance(&points[k]) < self.layer.depth)
+            .collect();
+        let Some(&first) = near.first() else { return };
+        let t_ref = points[first];
+        // a column: the particles whose tangential coordinates round to the
+        // same multiples of the spacing from the reference point
+        let key = |k: usize| -> [i64; 2] {
+            let mut c = [0i64; 2];
+            let mut m = 0;
+            for t in (0..3).filter(|&t| t != axis) {
+                c[m] = ((points[k][t] - t_ref[t]) / dx).round() as i64;
+                m += 1;
+            }
+            c
+        };
+        let mut cols: Vec<([i64; 2], f64, usize)> = near
+            .iter()
+            .map(|&k| (key(k), self.layer.distance(&points[k]), k))
+            .collect();
+        cols.sort_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.cmp(&b.2))
+        });
+        let mut n_out = Vec3::zeros();
+        n_out[axis] = self.outward();
+        let mut s = 0;
+        while s < cols.len() {
+            let e = (s..cols.len())
+                .find(|&q| cols[q].0 != cols[s].0)
+                .unwrap_or(cols.len());
+            let (d0, k0) = (cols[s].1, cols[s].2);
+            let delta = if e - s > 1 {
+                (cols[s + 1].1 - d0).clamp(SPACING_RANGE.0 * dx, SPACING_RANGE.1 * dx)
+            } else {
+                dx
+            };
+            let mut j = 1.0;
+            while j * delta - d0 < reach {
+                if j * delta - d0 > 0.0 {
+                    out.push((k0, n_out * (j * delta)));
+                }
+                j += 1.0;
+            }
+            s = e;
+        }
+    }
+}
+
 impl BoundaryKind for Ambient {
     fn name(&self) -> &'static str {
         "ambient"
@@ -113,6 +179,10 @@ impl BoundaryKind for Ambient {
     }
     fn image(&self, x: Vec3, v: Vec3) -> (Vec3, Vec3) {
         self.layer.image(x, v)
+    }
+    fn layer_images(&self, points: &[Vec3], reach: f64, out: &mut Vec<(usize, Vec3)>) -> bool {
+        self.column_layer(points, reach, out);
+        true
     }
     fn ghost_state(&self, source: GhostState) -> GhostState {
         match &self.far {
@@ -150,6 +220,7 @@ mod tests {
                 p: 1e5,
                 v: Vec3::new(100.0, 5.0, 0.0),
             }),
+            spacing: 0.1,
         }
     }
 

@@ -131,6 +131,17 @@ pub trait BoundaryKind: Send + Sync + Debug {
     }
     /// The ghost image of a particle at (x, v).
     fn image(&self, x: Vec3, v: Vec3) -> (Vec3, Vec3);
+    /// A kind whose ghosts are a layer built from all the points near it
+    /// (several images of one source, `ambient`) appends, per image, the
+    /// index of the point it copies and its translation, and returns true;
+    /// the image moves with its point's velocity. `reach` is how far beyond
+    /// the face images still interact with the domain. Such a kind must
+    /// make its ghosts afresh ([`BoundaryKind::fresh_ghosts`]): the
+    /// translations are not kept. The default (false): one image per
+    /// source by [`BoundaryKind::wants_image`] and [`BoundaryKind::image`].
+    fn layer_images(&self, _points: &[Vec3], _reach: f64, _out: &mut Vec<(usize, Vec3)>) -> bool {
+        false
+    }
     /// The state a ghost made by this boundary carries, from its source's.
     fn ghost_state(&self, source: GhostState) -> GhostState {
         source
@@ -268,9 +279,12 @@ impl Boundaries {
                 .fold(0u8, |m, (k, _)| m | (1 << k));
             let crossing = x.iter().map(|p| -b.distance(p)).fold(0.0, f64::max);
             let reach = |hi: f64| (1.0 + skin) * (hi + hmax) + crossing;
+            let n_prev = out.len();
+            if self.layer(w, b.as_ref(), same_axis, x, v, h, reach(hmax), out) {
+                continue;
+            }
             // image real particles, then the ghosts made by earlier
             // boundaries, by the same test
-            let n_prev = out.len();
             for i in 0..x.len() {
                 if b.wants_image(&x[i], reach(h[i])) {
                     let (gx, gv) = b.image(x[i], v[i]);
@@ -285,6 +299,45 @@ impl Boundaries {
                 }
             }
         }
+    }
+
+    /// The images of a layered kind (`layer_images`) `w` for the real
+    /// particles and the ghosts made so far (those not made on its axis):
+    /// appended to `out`; false if the kind is not layered.
+    #[allow(clippy::too_many_arguments)]
+    fn layer(
+        &self,
+        w: usize,
+        b: &dyn BoundaryKind,
+        same_axis: u8,
+        x: &[Vec3],
+        v: &[Vec3],
+        h: &[f64],
+        reach: f64,
+        out: &mut Ghosts,
+    ) -> bool {
+        let n_prev = out.len();
+        // the points: reals, then the earlier ghosts it may image
+        let prev: Vec<usize> = (0..n_prev)
+            .filter(|&g| out.mask[g] & same_axis == 0)
+            .collect();
+        let mut points = x.to_vec();
+        points.extend(prev.iter().map(|&g| out.x[g]));
+        let mut images = Vec::new();
+        if !b.layer_images(&points, reach, &mut images) {
+            return false;
+        }
+        debug_assert!(b.fresh_ghosts(), "a layered kind's ghosts are made afresh");
+        for (k, shift) in images {
+            let (gx, gv, gh, gs, gm) = if k < x.len() {
+                (x[k], v[k], h[k], k as u32, 0)
+            } else {
+                let g = prev[k - x.len()];
+                (out.x[g], out.v[g], out.h[g], out.src[g], out.mask[g])
+            };
+            out.push(gx + shift, gv, gh, gs, gm | (1 << w));
+        }
+        true
     }
 
     /// Move existing ghosts with their sources: the same images, applied in
