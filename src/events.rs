@@ -109,15 +109,20 @@ pub fn zones(
     flows: &mut Flows,
 ) -> bool {
     let zones = spec.physics.boundaries.zones();
-    let removals = crossings.iter().any(|c| c.1 == Crossing::Removed);
+    let removals = crossings.iter().any(|c| c.1.removes());
     if zones.is_empty() && !removals {
         return false;
     }
     let n = p.len();
     let mut gone = vec![false; n];
+    // the flow work a particle vented through an open face takes with it
+    let mut vented = Vec::new();
     for &(i, c) in crossings {
-        if c == Crossing::Removed {
+        if c.removes() {
             gone[i] = true;
+        }
+        if c == Crossing::Vented && !vented.contains(&i) {
+            vented.push(i);
         }
     }
     let mut from: Vec<u32> = Vec::new();
@@ -147,6 +152,9 @@ pub fn zones(
         flows.mass_out += p.m[i];
         flows.energy_out += energy_of(p, i, gravity);
         flows.mom_out += p.m[i] * p.s.v[i];
+    }
+    for i in vented {
+        flows.energy_out += p.m[i] * p.p[i] / p.rho[i];
     }
     p.append_copies(&from);
     for (k, shift) in shifts.iter().enumerate() {

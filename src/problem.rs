@@ -1498,20 +1498,6 @@ fn finish(d: Draft, mats: MaterialTable) -> Result<Problem, ProblemError> {
                 message: format!("region \"{}\" is never built", r.name),
             }),
     );
-    // an ambient face is not transparent to sound in this version: say so
-    // where it is set (docs/validation.md, "Ambient boundaries")
-    warnings.extend(
-        c.boundaries
-            .iter()
-            .filter(|b| b.kind == BoundaryKind::Ambient)
-            .map(|b| ProblemWarning {
-                span: b.span.clone(),
-                message: format!(
-                    "`boundary {} ambient` holds the far-field state and lets particles out, but it is not a non-reflecting boundary: a sound pulse comes back inverted at about 1.4 times its amplitude, and a box relaxes towards the far-field pressure very slowly (docs/validation.md)",
-                    b.face.name()
-                ),
-            }),
-    );
     Ok(Problem {
         params: pr,
         materials: mats,

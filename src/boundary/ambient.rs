@@ -35,13 +35,32 @@
 //! the state of the exact linear Riemann problem at the face, so a
 //! rarefaction (or compression) runs in and the domain relaxes toward p_a.
 //!
-//! The ghosts' positions are those of `soft_reflect` (a translated copy of
-//! the layer next to the face, so that they move outward with an outflow
-//! instead of closing on their sources as mirror images do; see
-//! soft_reflect.rs): the density sum at the face is the domain's, the pair
-//! pressure is the characteristic one. A particle crossing the face is
-//! removed and accounted as outflow (the history's M_out, E_out). Nothing
-//! flows in: the ghost layer is never real (an inflow needs `inflow`).
+//! The ghosts' positions: the layer with zero normal gradient of the
+//! number density (Lastiwka, Basa & Quinlan 2009, Int. J. Numer. Meth.
+//! Fluids 61, 709; Tafuni et al. 2018), made with several images per
+//! source ([`BoundaryKind::layer_images`]). With the sum-of-masses density
+//! the pressure force −Σ m_j (p_i/ρ_i² + p_j/ρ_j²)∇W has a part
+//! −(p_i/ρ_i²) Σ m_j ∇W set by positions alone and multiplied by the whole
+//! pressure: a layer whose number density does not continue the domain's
+//! makes a force larger than a sound wave's. (A translated copy of the
+//! layer one depth inside, soft_reflect's, shows beyond the face the
+//! number density one depth behind it, and sent a 1 % pulse back inverted
+//! at 1.42 of its height.) So the particles within the layer's depth of
+//! the face are sorted into columns (tangential coordinates rounded to
+//! multiples of the setup spacing from a reference particle), and each
+//! column's first particle — nearest the face, a crosser not yet removed
+//! included — is repeated outward at the column's spacing (its first two
+//! particles' distance apart, within [`SPACING_RANGE`] of the setup
+//! spacing), with its velocity, as far as the kernel reaches. A lattice at
+//! rest or in uniform motion in any direction is continued exactly; a
+//! lattice flowing out stays continued while its first particle crosses
+//! and is removed. The ghosts are made afresh at every evaluation.
+//!
+//! A particle crossing the face is removed ([`Crossing::Vented`]) and
+//! accounted as outflow with its enthalpy m (e + v²/2 + p/ρ): its energy
+//! plus the flow work the domain does against the far field as it leaves
+//! (the history's M_out, E_out). Nothing flows in: the ghost layer is never
+//! real (an inflow needs `inflow`).
 //!
 //! The far-field state is `ambient_state FACE DENSITY TEMP [VX [VY [VZ]]]`
 //! (the pressure from the EOS of the region next to the face), or by
@@ -51,8 +70,9 @@
 //! layer inside the face.
 //!
 //! Not conserved (an open boundary): the ghosts' forces on the domain have
-//! no partner, so momentum and the flow work p·u·A through the face are
-//! exchanged with the outside; Echeck counts what removed particles take.
+//! no partner, so momentum is exchanged with the outside; Echeck counts the
+//! flow work through the enthalpy of what leaves, not the work of a wave
+//! leaving without mass (docs/physics.md, "Ambient boundaries").
 
 use super::{BoundaryKind, Crossing, GhostState, Side, SoftReflect};
 use crate::particles::Vec3;
@@ -66,8 +86,9 @@ pub struct FarField {
     pub v: Vec3,
 }
 
-/// A plane ambient boundary: the translated layer of `soft_reflect`, with
-/// the ghosts' pair state set by the far field. `far` is None until the
+/// A plane ambient boundary: the column layer (module documentation) within
+/// `layer`'s plane and depth (its `image`, a translation, gives the ghosts'
+/// rate vectors), with the ghosts' pair state set by the far field. `far` is None until the
 /// default state (the particles next to the face at t = 0) is settled
 /// after initialisation (`config::settle_ambient`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,11 +155,7 @@ impl Ambient {
             .iter()
             .map(|&k| (key(k), self.layer.distance(&points[k]), k))
             .collect();
-        cols.sort_by(|a, b| {
-            a.0.cmp(&b.0)
-                .then(a.1.total_cmp(&b.1))
-                .then(a.2.cmp(&b.2))
-        });
+        cols.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut n_out = Vec3::zeros();
         n_out[axis] = self.outward();
         let mut s = 0;
@@ -191,7 +208,7 @@ impl BoundaryKind for Ambient {
         }
     }
     fn cross(&self, _x: &mut Vec3, _v: &mut Vec3) -> Crossing {
-        Crossing::Removed
+        Crossing::Vented
     }
     fn removes(&self) -> bool {
         true
@@ -255,6 +272,50 @@ mod tests {
             assert!((g.p - 1.5 * far.p).abs() <= 1e-12 * far.p);
             assert_eq!((g.rho, g.cs, g.v), (high.rho, high.cs, high.v));
         }
+    }
+
+    /// A 2D lattice (spacing 0.1, ending half a spacing inside x = 1) is
+    /// continued beyond the face column by column, with each column's first
+    /// particle's velocity (the ghosts are translations of it); a column
+    /// whose first particle has crossed is
+    /// continued from it (the lattice flowing out keeps its spacing).
+    #[test]
+    fn the_layer_continues_the_lattice_column_by_column() {
+        let b = face(Side::Hi);
+        let dx = 0.1;
+        let mut x = Vec::new();
+        for row in 0..2 {
+            for k in 0..10 {
+                x.push(Vec3::new((k as f64 + 0.5) * dx, row as f64 * dx, 0.0));
+            }
+        }
+        // the first column's lattice has moved out by 0.6 dx: its first
+        // particle lies beyond the face
+        for p in x.iter_mut().take(10) {
+            p.x += 0.6 * dx;
+        }
+        let reach = 0.27;
+        let mut out = Vec::new();
+        assert!(b.layer_images(&x, reach, &mut out));
+        for (row, first) in [(0usize, 9usize), (1, 19)] {
+            let mut gx: Vec<f64> = out
+                .iter()
+                .filter(|im| im.0 == first)
+                .map(|im| (x[first] + im.1).x)
+                .collect();
+            gx.sort_by(f64::total_cmp);
+            let x1 = x[first].x;
+            let want: Vec<f64> = (1..)
+                .map(|k| x1 + k as f64 * dx)
+                .take_while(|g| g - 1.0 < reach)
+                .collect();
+            assert_eq!(gx.len(), want.len(), "row {row}: {gx:?}");
+            for (g, w) in gx.iter().zip(&want) {
+                assert!((g - w).abs() < 1e-12, "row {row}: ghost {g}, lattice {w}");
+            }
+        }
+        assert!(out.iter().all(|im| im.0 == 9 || im.0 == 19));
+        assert!(out.iter().all(|im| im.1.y == 0.0 && im.1.z == 0.0));
     }
 
     /// A strong inflow against the face does not give a gas far field a

@@ -7,7 +7,9 @@
 //! carries into its pairs (`reflect` copies its source's density, pressure
 //! and sound speed; `ambient` gives the characteristic far-field state),
 //! and what
-//! happens to a particle found beyond it after a step (bounce, wrap, remove).
+//! happens to a particle found beyond it after a step (bounce, wrap,
+//! remove). A kind may instead make its ghosts as a layer from all the
+//! points near it, several images per source (`layer_images`: `ambient`).
 //! Each kind is one file beside this one; `reflect.rs` (with `symmetry`, a
 //! reflect boundary at 0) is the template.
 //!
@@ -98,6 +100,18 @@ pub enum Crossing {
     Wrapped,
     /// To be removed from the run (outflow).
     Removed,
+    /// To be removed through an open face whose ghosts push on the domain
+    /// (`ambient`): the particle takes its enthalpy m (e + v²/2 + p/ρ) out
+    /// with it, the energy plus the flow work p/ρ per unit mass the domain
+    /// does against the far field while it leaves (accounted as outflow).
+    Vented,
+}
+
+impl Crossing {
+    /// Is the particle removed from the run?
+    pub fn removes(self) -> bool {
+        matches!(self, Crossing::Removed | Crossing::Vented)
+    }
 }
 
 /// The state a ghost brings to its pairs besides position and velocity.

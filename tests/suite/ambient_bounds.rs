@@ -1,16 +1,13 @@
 //! The `ambient` boundary (manual §2.7, src/boundary/ambient.rs) against
 //! truths: a state equal to the ambient one stays uniform to round-off
-//! (the ghosts carry exactly that state); a restart continues with the same
-//! settled far field bit for bit; an `ambient_state` on a face that is not
-//! ambient is an error naming its line. Two measured limits of this
-//! version, bounded so that they cannot get worse unseen
-//! (docs/validation.md, "Ambient boundaries"): an acoustic pulse is *not*
-//! let out (it comes back inverted, larger than from a reflect wall), and a
-//! tube above the ambient pressure relaxes toward it only slowly (linear
-//! acoustics with a non-reflecting face: no excess left after one round
-//! trip 2L/c). Both come from the ghost layer's kinematics, shared with
-//! soft_reflect: the ghosts are the layer one depth inside, translated, so
-//! the density sum at the face follows that layer, not the wave.
+//! (the ghosts carry exactly that state); an acoustic pulse leaves through
+//! the face (a non-reflecting face returns nothing; a reflect wall, the
+//! control, returns it); a tube above the ambient pressure relaxes to it
+//! (linear acoustics with a non-reflecting face: no excess left after one
+//! round trip 2L/c); a subsonic flow out through the face stays steady for
+//! three crossing times; a restart continues with the same settled far
+//! field bit for bit; an `ambient_state` on a face that is not ambient is
+//! an error naming its line.
 use crate::common::runs::{stage_restart, Run, TempDir};
 use sphc::dump::LoadedDump;
 use sphc::output::ScreenMode;
@@ -26,22 +23,39 @@ const N: usize = 400;
 /// Relative height of the acoustic pulse.
 const AMP: f64 = 0.01;
 /// Of the pulse's height, the largest fraction left in the tube once it
-/// has reached the ambient face and a reflection of it would be on its way
-/// back: measured 1.42, inverted (soft_reflect 0.83 inverted, a reflect
-/// wall 0.76 upright; a non-reflecting face would leave none). A bound on
-/// a known defect, not the goal.
-const ECHO_MAX: f64 = 1.6;
+/// has passed the ambient face and a reflection of it would be on its way
+/// back: measured 0.172 at 400 particles/cm and 0.161 at 800 (the same
+/// deck in a tube twice as long, nothing reflected: 0.016 and 0.012, the
+/// run's own wake; a reflect wall 0.76, the pulse's former 1.42 inverted).
+/// The residual is the layer's zero normal gradient (docs/physics.md).
+const ECHO_MAX: f64 = 0.2;
 /// A reflect wall returns the pulse (measured 0.76): the test sees echoes.
 const WALL_ECHO_MIN: f64 = 0.5;
 /// Pressure excess of the relaxing tube over the ambient, relative.
 const EXCESS: f64 = 0.1;
 /// Of that excess, the largest fraction left in the tube after 2.5 L/c:
-/// measured 0.972 (linear theory with a non-reflecting face: none after
-/// 2L/c; a reflect face keeps all of it, measured 1.000). The direction
-/// is right, the rate far too slow: a bound on a known defect.
-const RELAX_MAX: f64 = 0.985;
+/// linear theory with a non-reflecting face leaves none after 2L/c;
+/// measured −0.012 (−0.001 at 800 particles/cm, by hand); a reflect face keeps all
+/// of it (measured 1.000).
+const RELAX_MAX: f64 = 0.1;
 /// A reflect face keeps the excess (measured 1.000).
 const WALL_KEEPS_MIN: f64 = 0.995;
+/// The outflow's Mach number and its crossing times of the tube.
+const MACH: f64 = 0.4;
+const CROSSINGS: f64 = 3.0;
+/// A uniform flow out through the face (inflow at xmin, the far field the
+/// flow's own state) stays steady: largest |ρ/ρ0 − 1| and |v/U − 1| in
+/// the tube over three crossing times, measured 1.3e-3 and 6.6e-3 (the
+/// inflow/outflow tube of flow_bounds: 5.1e-3, 4.6e-3 c); the mass in the
+/// tube measured unchanged to round-off (the lattice leaves as it enters).
+const STEADY_RHO: f64 = 5e-3;
+const STEADY_V: f64 = 1e-2;
+const STEADY_MASS: f64 = 1e-3;
+/// |Echeck| (%) after three crossings: the flow work through the face is
+/// counted as each particle leaves (its enthalpy), the ghosts push on
+/// the domain all the time: measured 2.9 % (without the enthalpy count
+/// the run stops at 100 % after 1.7 crossings).
+const STEADY_ECHECK: f64 = 5.0;
 
 fn run_text(text: &str, tag: &str) -> Vec<LoadedDump> {
     let dir = TempDir::new(tag);
@@ -84,16 +98,20 @@ fn a_state_equal_to_the_ambient_stays_uniform() {
     assert!(worst <= UNIFORM_TOL, "the state changed by {worst:e}");
 }
 
-/// The 1D tube of flow_bounds: 400 particles over [0, 1] cm, h_inp = 1.5,
+/// The 1D tube of flow_bounds: `n` particles over [0, 1] cm, h_inp = 1.5,
 /// reflect at xmin, `right` at xmax; `extra` lines and the region's fields.
-fn tube(max_time: f64, right: &str, extra: &str, fields: &str) -> String {
+fn tube_n(n: usize, max_time: f64, right: &str, extra: &str, fields: &str) -> String {
     format!(
-        "problem_title \"tube\"\n dimension = 1\n dx = 1/{N}\n h_inp = 1.5\n max_time = {max_time:e}\n\
+        "problem_title \"tube\"\n dimension = 1\n dx = 1/{n}\n h_inp = 1.5\n max_time = {max_time:e}\n\
          restart_dumps = 4\n hist_dumps = 4\n boundary xmin reflect\nboundary xmax {right}\n{extra}\
          A = {AMP:e}\n T0 = 300\n c = sqrt(5/3*8.317e7*T0)\n\
          set_region \"gas\"\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n{fields}\
          end_region\nbegin_region \"gas\"\n do_block 1.0\n origin 0\n"
     )
+}
+
+fn tube(max_time: f64, right: &str, extra: &str, fields: &str) -> String {
+    tube_n(N, max_time, right, extra, fields)
 }
 
 /// A right-moving Gaussian pulse of height A at x = 0.5 (ρ, u = cA·shape,
@@ -102,14 +120,15 @@ const PULSE: &str = " density_field 1 + A*exp(-((x-0.5)/0.04)^2)\n\
      velocity_field c*A*exp(-((x-0.5)/0.04)^2)\n\
      temp_field T0*(1 + A*exp(-((x-0.5)/0.04)^2))^(2/3)\n";
 
-/// The largest |ρ/ρ_ref − 1| / A in [0, 0.95] at 4 µs: the pulse reached
-/// the face at 2.4 µs; a reflection would be near x = 0.7.
-fn echo(right: &str) -> f64 {
+/// The largest |ρ/ρ_ref − 1| / A in [0, 0.95] at 4 µs with `n`
+/// particles/cm: the pulse reached the face at 2.4 µs; a reflection would
+/// be near x = 0.7.
+fn echo(n: usize, right: &str) -> f64 {
     let dumps = run_text(
-        &tube(4e-6, right, "", PULSE),
-        &format!("ambient-echo-{right}"),
+        &tube_n(n, 4e-6, right, "", PULSE),
+        &format!("ambient-echo-{right}-{n}"),
     );
-    let rho_ref = dumps[0].particles.rho[N / 10];
+    let rho_ref = dumps[0].particles.rho[n / 10];
     let p = &dumps.last().unwrap().particles;
     (0..p.len())
         .filter(|&i| (0.0..=0.95).contains(&p.s.x[i].x))
@@ -119,11 +138,14 @@ fn echo(right: &str) -> f64 {
 }
 
 #[test]
-fn an_acoustic_pulse_at_the_ambient_face_is_bounded() {
-    let out = echo("ambient");
-    let wall = echo("reflect");
-    println!("left in the tube: {out:.3} of A with ambient, {wall:.3} with reflect");
-    assert!(out <= ECHO_MAX, "the ambient face reflects {out}");
+fn an_acoustic_pulse_leaves_through_the_ambient_face() {
+    for n in [N, 2 * N] {
+        let out = echo(n, "ambient");
+        println!("left in the tube at {n} particles/cm: {out:.3} of A with ambient");
+        assert!(out <= ECHO_MAX, "the ambient face reflects {out} at {n}");
+    }
+    let wall = echo(N, "reflect");
+    println!("left in the tube with reflect: {wall:.3} of A");
     assert!(
         wall > WALL_ECHO_MIN,
         "reflect returns {wall}: the test sees no echo"
@@ -156,7 +178,7 @@ fn relaxed(right: &str) -> f64 {
 }
 
 #[test]
-fn a_tube_above_the_ambient_pressure_relaxes_toward_it() {
+fn a_tube_above_the_ambient_pressure_relaxes_to_it() {
     let amb = relaxed("ambient");
     let wall = relaxed("reflect");
     println!("excess pressure left after 2.5 L/c: ambient {amb:.3}, reflect {wall:.3}");
@@ -165,6 +187,55 @@ fn a_tube_above_the_ambient_pressure_relaxes_toward_it() {
         wall > WALL_KEEPS_MIN,
         "a reflect face keeps the excess: {wall}"
     );
+}
+
+#[test]
+fn a_subsonic_outflow_through_the_face_stays_steady() {
+    let c = (5.0f64 / 3.0 * 8.317e7 * 300.0).sqrt();
+    let u = MACH * c;
+    let t = CROSSINGS / u;
+    let text = format!(
+        "problem_title \"out\"\n dimension = 1\n dx = 1/200\n h_inp = 1.5\n max_time = {t:e}\n\
+         restart_dumps = 6\n hist_dumps = 6\n boundary xmin inflow\nboundary xmax ambient\n\
+         set_region \"gas\"\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\n\
+         temp = 300\n velocity {u:e}\nend_region\nbegin_region \"gas\"\n do_block 1.0\n origin 0\n"
+    );
+    let dir = TempDir::new("ambient-outflow");
+    let pr = sphc::problem::load_str(&text, "out.inp", None).unwrap_or_else(|e| panic!("{e}"));
+    sphc::driver::run_problem(&pr, dir.path(), ScreenMode::Quiet, false)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let run = Run { dir };
+    let dumps = run.dumps();
+    let inside = |d: &LoadedDump| -> Vec<usize> {
+        (0..d.particles.len())
+            .filter(|&i| (0.0..=1.0).contains(&d.particles.s.x[i].x))
+            .collect()
+    };
+    let d0 = &dumps[0];
+    let rho0 = d0.particles.rho[inside(d0)[100]];
+    let m0: f64 = inside(d0).iter().map(|&i| d0.particles.m[i]).sum();
+    let (mut rho, mut v, mut mass) = (0.0f64, 0.0f64, 0.0f64);
+    for d in &dumps {
+        let p = &d.particles;
+        for i in inside(d) {
+            rho = rho.max((p.rho[i] / rho0 - 1.0).abs());
+            v = v.max((p.s.v[i].x / u - 1.0).abs());
+        }
+        let m: f64 = inside(d).iter().map(|&i| p.m[i]).sum();
+        mass = mass.max((m / m0 - 1.0).abs());
+    }
+    let end = crate::common::runs::meta_time(dumps.last().unwrap());
+    let echeck = run.column("Echeck").last().copied().unwrap().abs();
+    println!(
+        "Mach {MACH} out through ambient, {:.2} crossings: |rho/rho0 - 1| {rho:.2e}, |v/U - 1| {v:.2e}, \
+         mass {mass:.2e}, |Echeck| {echeck:.2} %",
+        end * u
+    );
+    assert!(end * u >= 0.99 * CROSSINGS, "the run ended at {end:e} s");
+    assert!(rho <= STEADY_RHO, "density changed by {rho}");
+    assert!(v <= STEADY_V, "velocity changed by {v}");
+    assert!(mass <= STEADY_MASS, "mass in the tube changed by {mass}");
+    assert!(echeck <= STEADY_ECHECK, "Echeck {echeck} %");
 }
 
 #[test]

@@ -161,10 +161,24 @@ fn side_disturbance(walls: &str) -> f64 {
     band.iter().sum::<f64>() / band.len() as f64
 }
 
+/// The side-wall disturbance with ambient walls (the far field the flow
+/// next to them at t = 0), as a fraction of soft_reflect's: measured
+/// 0.530 against 0.645 (reflect 0.980) here; at the deck's spacing the
+/// raw band measure is lower too (0.506 against 0.664), while against the
+/// unbounded flow the two are alike (0.118, 0.115; docs/validation.md).
+const AMBIENT_RATIO_MAX: f64 = 0.95;
+
 #[test]
 fn the_bow_wave_leaves_through_soft_side_walls() {
     let soft = side_disturbance("soft_reflect");
     let wall = side_disturbance("reflect");
-    println!("tunnel side-wall disturbance: soft_reflect {soft:.3}, reflect {wall:.3}");
+    let ambient = side_disturbance("ambient");
+    println!(
+        "tunnel side-wall disturbance: soft_reflect {soft:.3}, ambient {ambient:.3}, reflect {wall:.3}"
+    );
     assert!(soft <= SIDE_RATIO_MAX * wall, "soft {soft}, reflect {wall}");
+    assert!(
+        ambient <= AMBIENT_RATIO_MAX * soft,
+        "ambient {ambient}, soft {soft}"
+    );
 }

@@ -216,6 +216,24 @@ fn division_3d_same_bytes_with_1_and_2_threads() {
 
 /// A cylindrical (RZ) run: the axis ghosts and the hoop terms are gathered
 /// per particle like every other sum.
+/// The ambient face's layer (columns sorted, several images per source)
+/// and its removals: the reduced wind tunnel with ambient side walls.
+#[test]
+fn ambient_2d_same_bytes_with_1_and_2_threads() {
+    assert_identical_runs(
+        "tunnel.inp",
+        &[
+            ("dx = 0.05", "dx = 0.1"),
+            ("max_time = 4.e-5", "max_time = 1.e-5"),
+            ("restart_dumps = 4", "restart_dumps = 2"),
+            ("boundary ymin soft_reflect", "boundary ymin ambient"),
+            ("boundary ymax soft_reflect", "boundary ymax ambient"),
+        ],
+        "ambient2d",
+        3,
+    );
+}
+
 #[test]
 fn cylindrical_rz_same_bytes_with_1_and_2_threads() {
     assert_identical_runs(
