@@ -144,10 +144,8 @@ impl Ambient {
         // same multiples of the spacing from the reference point
         let key = |k: usize| -> [i64; 2] {
             let mut c = [0i64; 2];
-            let mut m = 0;
-            for t in (0..3).filter(|&t| t != axis) {
+            for (m, t) in (0..3).filter(|&t| t != axis).enumerate() {
                 c[m] = ((points[k][t] - t_ref[t]) / dx).round() as i64;
-                m += 1;
             }
             c
         };
