@@ -172,6 +172,9 @@ pub fn check_supported(pr: &Problem) -> Result<(), ConfigError> {
     for (what, span) in strength_options_without_effect(pr) {
         refuse(span, what);
     }
+    for (what, span) in tensor_form_conflicts(pr) {
+        refuse(span, what);
+    }
     for (key, span) in &pr.spans {
         if let Some(q) = key.strip_prefix("cmd/") {
             let cmd = q.split('/').next().unwrap_or(q);
@@ -776,6 +779,8 @@ pub fn spec_from_problem(
     // eos_test evaluates the EOS at exactly the densities it was given (§3.6)
     let hydro = Hydro::new(&q.hydro, q.eos_test);
     let bounds = boundaries(pr, p)?;
+    let strength = strength_from_problem(pr)?;
+    let tensor = q.strength_form == "tensor";
     let physics = PhysicsConfig {
         geometry: if q.cylindrical {
             Geometry::Cylindrical(dim)
@@ -784,11 +789,14 @@ pub fn spec_from_problem(
         },
         kernel: kernel.clone(),
         continuity: hydro.continuity,
-        strength: strength_from_problem(pr)?.map(|mut f| {
+        strength: strength.clone().filter(|_| !tensor).map(|mut f| {
             // bonds through the symmetry planes and walls (docs/strength.md)
             f.mirrors = bounds.kinds.iter().map(|k| k.mirror_plane()).collect();
             f
         }),
+        solid: strength
+            .filter(|_| tensor)
+            .map(|f| crate::physics::solid::Solid::from_strength(&f, q.cylindrical, f.quiet_decay)),
         boundaries: bounds,
         region_eos: pr.regions.iter().map(|r| r.eos.clone()).collect(),
         hydro,
@@ -816,7 +824,7 @@ pub fn spec_from_problem(
         error_control: q.error_control,
         // (at the default value, whether or not written: a restart's rs.par
         // lists every global, so "set" cannot be told from "default")
-        max_cou_mult: if physics.strength.is_some()
+        max_cou_mult: if (physics.strength.is_some() || physics.solid.is_some())
             && q.max_cou_mult == crate::params::Params::default().max_cou_mult
         {
             // undamped elastic waves grow under the 2nd-order RK step beyond
@@ -1108,6 +1116,86 @@ fn region_model(pr: &Problem, r: &crate::problem::Region) -> String {
         .strength_model
         .clone()
         .unwrap_or_else(|| pr.params.strength_model.clone())
+}
+
+/// `strength_form = tensor` without strength, or with an option of the
+/// bonds' VSP form that the tensor form does not implement (each with
+/// where it was set; docs/strength.md, "The tensor form").
+fn tensor_form_conflicts(pr: &Problem) -> Vec<(String, Option<Span>)> {
+    let p = &pr.params;
+    if p.strength_form != "tensor" {
+        return Vec::new();
+    }
+    let set = |name: &str| pr.spans.get(name).cloned();
+    let mut out = Vec::new();
+    if !has_strength(pr) {
+        out.push((
+            "`strength_form = tensor` has no effect: it is how the strength laws act, and no region has a `strength_model`".to_string(),
+            set("strength_form"),
+        ));
+    }
+    let conflict = |name: &str, what: &str| {
+        format!("`{name}` with `strength_form = tensor`: {what} is a property of the bonds (`strength_form = bonds`), which the tensor form does not have in this version of sphc")
+    };
+    let globals = [
+        (
+            "fracture",
+            p.fracture,
+            "fracture by bond elongation (§3.11)",
+        ),
+        (
+            "yield_ensemble",
+            p.yield_ensemble,
+            "the bonds' particle-level yield",
+        ),
+        (
+            "slip_regions",
+            p.slip_regions != 0.0,
+            "the tension multiplier between regions (§3.7)",
+        ),
+    ];
+    for (name, on, what) in globals {
+        if on {
+            out.push((
+                conflict(name, what),
+                set(name).or_else(|| set("strength_form")),
+            ));
+        }
+    }
+    for r in &pr.regions {
+        let at = |param: &str| set(&format!("region/{}/{param}", r.name));
+        let region = [
+            (
+                "fracture",
+                r.params.fracture == Some(true),
+                "fracture by bond elongation (§3.11)",
+            ),
+            (
+                "weibull",
+                at("weibull").is_some(),
+                "the Weibull flaws of the bonds' fracture (§3.12)",
+            ),
+            (
+                "weibull2",
+                at("weibull2").is_some(),
+                "the Weibull flaws of the bonds' yield (§3.12)",
+            ),
+            (
+                "slip",
+                at("slip").is_some(),
+                "the tension multiplier between regions (§3.7)",
+            ),
+        ];
+        for (name, on, what) in region {
+            if on {
+                out.push((
+                    conflict(name, what),
+                    at(name).or_else(|| set("strength_form")),
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// Strength options set in the deck that no strength law of the run reads

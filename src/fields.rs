@@ -74,6 +74,20 @@ impl FieldValue for Vec3 {
     }
 }
 
+/// A symmetric 3×3 tensor in Voigt order (xx, yy, zz, xy, xz, yz): the
+/// deviatoric stress of the tensor strength form (`physics::solid`).
+pub type Sym3 = nalgebra::Vector6<f64>;
+
+impl FieldValue for Sym3 {
+    const COMPONENTS: usize = 6;
+    fn component(&self, k: usize) -> f64 {
+        self[k]
+    }
+    fn set_component(&mut self, k: usize, v: f64) {
+        self[k] = v;
+    }
+}
+
 // Integer fields: the reader checks a column is an integer in the column's
 // range before `set_component` converts it (ValueKind::Int).
 macro_rules! int_field_value {

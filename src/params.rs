@@ -46,6 +46,9 @@ pub const STRENGTH_MODELS: &[&str] = &[
     "high_str_rate",
     "johnson_cook",
 ];
+/// Strength formulations: the manual's VSP on bonds, or the evolved
+/// deviatoric stress tensor (sphc extension, `physics::solid`).
+pub const STRENGTH_FORMS: &[&str] = &["bonds", "tensor"];
 /// Kernel forms.
 pub const KERNELS: &[&str] = &["analytic", "table"];
 
@@ -91,6 +94,7 @@ crate::param_table! {
     strength_model: String = "no_strength", Kind::Choice(STRENGTH_MODELS), "", [None, None], "§3.7", "Global strength model (also used between regions).";
     hsr_mult: f64 = 1.0, Kind::Real, "", [NONNEG, UNIT_MAX], "§3.7", "Yield increase of high_str_rate (0 = elas_str_hard).";
     yield_ensemble: bool = false, Kind::Bool, "", [None, None], "§3.8", "The bonds of a particle yield together (sphc extension): a radial return of the particle's bond stress, the virial of its bonds, to the von Mises surface Y at the particle's equivalent plastic strain and rate; a bond takes the smaller of its ends' factors. false: each pair yields on its own at c_d Y (the manual). docs/strength.md.";
+    strength_form: String = "bonds", Kind::Choice(STRENGTH_FORMS), "", [None, None], "§3.7", "How the strength laws act: `bonds`, the manual's virtual stress points on persistent bonds (VSP); `tensor` (sphc extension), a deviatoric stress tensor per particle evolved by the Jaumann rate from the SPH velocity gradient and returned to the von Mises surface of the same laws after every stage (Libersky & Petschek 1991; Gray, Monaghan & Swift 2001). docs/strength.md.";
     fracture: bool = false, Kind::Bool, "", [None, None], "§3.11", "Strain-to-fracture model.";
     slip_regions: f64 = 0.0, Kind::Real, "", [NONNEG, UNIT_MAX], "§3.7", "Tension multiplier between different regions.";
     damage: bool = false, Kind::Bool, "", [None, None], "§3.13", "Damage model (inactive since SPHC 8.84).";

@@ -22,7 +22,7 @@
 
 use nalgebra::Vector3;
 
-use crate::fields::{col, DimRule::All, DimRule::AtLeast, Group::*, EXACT_INT};
+use crate::fields::{col, DimRule::All, DimRule::AtLeast, Group::*, Sym3, EXACT_INT};
 
 pub type Vec3 = Vector3<f64>;
 
@@ -85,6 +85,22 @@ crate::particle_store! {
         etot: f64, rate detot, "erg/g", present |p: &Particles| p.groups.total_energy, opt Some("total_energy"),
             err |_y, _i, _c, _dt, _d| 0.0,
             cols [0 => col(60, "etot", Restart, All)];
+        /// Deviatoric stress S of the tensor strength form (`strength_form =
+        /// tensor`, physics/solid/), dyn/cm², Voigt order (xx, yy, zz, xy,
+        /// xz, yz); in 2D plane strain S_zz is the out-of-plane deviator, in
+        /// RZ (x = r, y = z) the third component is S_θθ. No term of the
+        /// step error: the stress follows the velocity field, whose error
+        /// the step controls (and the return after each stage bounds it).
+        stress_dev: Sym3, rate dstress_dev, "dyn/cm^2", present |p: &Particles| p.groups.tensor, opt Some("tensor"),
+            err |_y, _i, _c, _dt, _d| 0.0,
+            cols [0 => col(70, "sxx", Base, All), 1 => col(71, "syy", Base, All),
+                  2 => col(72, "szz", Base, All), 3 => col(73, "sxy", Base, AtLeast(2)),
+                  4 => col(74, "sxz", Base, AtLeast(3)), 5 => col(75, "syz", Base, AtLeast(3))];
+        /// Equivalent plastic strain ε̄ of the tensor form, changed only by
+        /// the von Mises return after each stage (rate 0, no error term).
+        eps_bar: f64, rate deps_bar, "1", present |p: &Particles| p.groups.tensor, opt Some("tensor"),
+            err |_y, _i, _c, _dt, _d| 0.0,
+            cols [0 => col(76, "eps_bar", Base, All)];
     }
     constant {
         /// Mass, g.
@@ -151,6 +167,9 @@ crate::particle_store! {
         }
         visc_switch {}
         total_energy {}
+        // `strength_form = tensor` (physics/solid/): the evolved deviatoric
+        // stress and equivalent plastic strain
+        tensor {}
         // Quiet start with strength (§2.6): the correction decays with the
         // particle's plastic distortion (`events::decay_quiet`); a run with
         // a yielding strength law and quiet-start particles.
@@ -290,6 +309,21 @@ impl Particles {
         } else {
             Vec::new()
         };
+    }
+
+    /// Turn the tensor strength form's group on (S = 0 and ε̄ = 0 where the
+    /// store has none yet) or off.
+    pub fn set_tensor(&mut self, on: bool) {
+        self.groups.tensor = on;
+        if on {
+            if self.s.stress_dev.len() != self.len() {
+                self.s.stress_dev = vec![Sym3::zeros(); self.len()];
+                self.s.eps_bar = vec![0.0; self.len()];
+            }
+        } else {
+            self.s.stress_dev.clear();
+            self.s.eps_bar.clear();
+        }
     }
 
     /// Turn the viscosity-switch group on (α starting at `alpha0` where the

@@ -68,6 +68,19 @@ impl System for Rhs<'_> {
         if self.cfg.total_energy {
             internal_from_total(out);
         }
+        // the tensor form's von Mises return after every stage, with the
+        // strain rate and temperature of the stage's latest evaluation
+        if let (Some(sol), Some((_, ev))) = (&self.cfg.solid, terms.last()) {
+            sol.return_all(
+                out,
+                crate::physics::solid::StageView {
+                    region: self.c.region,
+                    rate: &ev.solid_rate,
+                    t: &ev.derived.t,
+                    phase: &ev.derived.phase,
+                },
+            );
+        }
     }
 
     fn error_norm(&self, y: &Evolved, dt: f64, terms: &[(f64, &Evaluation)]) -> f64 {
@@ -229,6 +242,7 @@ pub fn initialise(spec: &RunSpec, p: &mut Particles, timers: &mut Timers) -> Res
         Some(sw) => p.set_visc_switch(true, sw.alpha0()),
         None => p.set_visc_switch(false, 0.0),
     }
+    p.set_tensor(cfg.solid.is_some());
     let b = &spec.physics.boundaries;
     let layers = b.layers();
     p.set_mobility(
@@ -551,6 +565,13 @@ fn strength_view(p: &Particles) -> crate::physics::strength::View<'_> {
 /// restart, or bonds a caller attached). Nothing for a run without strength.
 pub fn attach_bonds(spec: &RunSpec, p: &mut Particles) -> Result<(), RunError> {
     let cfg = &spec.physics;
+    if let Some(sol) = &cfg.solid {
+        // the tensor form has no bonds; its state is the particles'
+        if sol.quiet_decay && !p.groups.quiet_decay {
+            start_quiet_decay(p);
+        }
+        return Ok(());
+    }
     let Some(f) = &cfg.strength else {
         return Ok(());
     };
@@ -560,14 +581,8 @@ pub fn attach_bonds(spec: &RunSpec, p: &mut Particles) -> Result<(), RunError> {
         p.groups.weibull = true;
         p.weibull = w;
     }
-    if f.quiet_decay && p.bonds.is_none() && !p.groups.quiet_decay && p.r0.iter().any(|&f| f != 1.0)
-    {
-        // §2.6: in a yielding strength run the quiet-start correction
-        // decays with the plastic distortion (`events::decay_quiet`); a
-        // restart dump brings the setup correction and the running strain
-        p.groups.quiet_decay = true;
-        p.r0_setup.clone_from(&p.r0);
-        p.qs_strain = vec![0.0; p.len()];
+    if f.quiet_decay && p.bonds.is_none() && !p.groups.quiet_decay {
+        start_quiet_decay(p);
     }
     let rz = cfg.geometry.is_cylindrical();
     if rz && !p.groups.hoop {
@@ -589,6 +604,18 @@ pub fn attach_bonds(spec: &RunSpec, p: &mut Particles) -> Result<(), RunError> {
     }
     strength_diagnostics(spec, p);
     Ok(())
+}
+
+/// §2.6: in a yielding strength run the quiet-start correction decays with
+/// the plastic distortion (`events::decay_quiet`), where the setup made
+/// corrections; a restart dump brings the setup correction and the running
+/// strain instead.
+fn start_quiet_decay(p: &mut Particles) {
+    if p.r0.iter().any(|&f| f != 1.0) {
+        p.groups.quiet_decay = true;
+        p.r0_setup.clone_from(&p.r0);
+        p.qs_strain = vec![0.0; p.len()];
+    }
 }
 
 /// Fill the strength dump columns (eps, stress, eps_yield; strain_rate and

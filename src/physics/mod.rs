@@ -20,6 +20,7 @@ pub mod geometry;
 pub mod gravity;
 pub mod hydro;
 pub mod neighbours;
+pub mod solid;
 pub mod strength;
 
 use std::sync::Arc;
@@ -56,6 +57,10 @@ pub struct PhysicsConfig {
     /// The VSP strength family (§3.7) on the particles' bonds; None: off,
     /// and not in the loop at all.
     pub strength: Option<Strength>,
+    /// The tensor strength form (`strength_form = tensor`, physics/solid/):
+    /// the evolved deviatoric stress; None: off (and `strength` holds the
+    /// bonds' family, or nothing).
+    pub solid: Option<solid::Solid>,
     /// Artificial thermal diffusion / conductivity (`av_g1`, `av_g2`,
     /// `av_cond`): its own pass, timed as `thm_diff`; None = off.
     pub diffusion: Option<hydro::diffusion::Diffusion>,
@@ -141,6 +146,9 @@ pub struct Evaluation {
     /// The rings' trial plastic hoop strain (strength with `cylindrical`,
     /// a yielding law); None otherwise.
     pub hoop: Option<Vec<f64>>,
+    /// The tensor form's equivalent strain rate of each particle (the
+    /// return after a stage reads it); empty without the tensor form.
+    pub solid_rate: Vec<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -350,8 +358,30 @@ pub fn evaluate(
         }
         _ => None,
     };
+    let mut solid_rows = Vec::new();
+    if let Some(sol) = &cfg.solid {
+        // (timed as hydro: the force phase)
+        let ctx = Ctx {
+            geometry: cfg.geometry,
+            c,
+            s,
+            d: &d,
+            nb: Neighbourhood::of(scratch, s.len(), &cfg.kernel),
+            boundaries: &cfg.boundaries,
+            cd: &[],
+        };
+        solid_rows = sol.pass(&ctx);
+        for (row, x) in rows.iter_mut().zip(&solid_rows) {
+            row.dv += x.dv;
+            row.de += x.de;
+            row.dt = row.dt.min(x.dt);
+        }
+        if sol.quiet_decay && !c.r0.is_empty() {
+            strain.clone_from(&s.eps_bar);
+        }
+    }
     timers.start(T::Compute);
-    let (rates, diag) = assemble(
+    let (mut rates, diag) = assemble(
         c,
         cfg.xsph.is_some(),
         cfg.gravity.as_ref(),
@@ -360,6 +390,12 @@ pub fn evaluate(
         &mut d,
         &rows,
     );
+    for (i, x) in solid_rows.iter().enumerate() {
+        // a frozen particle (§2.10) keeps its stress as it keeps its velocity
+        if c.frozen.is_empty() || c.frozen[i] == 0 {
+            rates.dstress_dev[i] = x.ds;
+        }
+    }
     timers.stop();
     Ok(Evaluation {
         rates,
@@ -368,6 +404,7 @@ pub fn evaluate(
         bonds,
         strain,
         hoop,
+        solid_rate: solid_rows.iter().map(|x| x.rate).collect(),
     })
 }
 

@@ -66,6 +66,7 @@ mod setup_guide;
 mod setup_shock;
 mod shock_tube;
 mod soft_bounds;
+mod solid_tensor;
 mod status_doc;
 mod strength;
 mod strength_decks;

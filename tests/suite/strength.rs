@@ -16,11 +16,11 @@ use crate::common::runs::TempDir;
 use sphc::output::ScreenMode;
 
 /// The bound on the longitudinal speed.
-const C_L_TOL: f64 = 0.02;
+pub(crate) const C_L_TOL: f64 = 0.02;
 /// The bound on the shear speed.
-const C_S_TOL: f64 = 0.03;
+pub(crate) const C_S_TOL: f64 = 0.03;
 /// The bound on the precursor amplitude (the HEL).
-const HEL_TOL: f64 = 0.05;
+pub(crate) const HEL_TOL: f64 = 0.05;
 /// The bound on the plastic state behind the shock.
 const PLASTIC_TOL: f64 = 0.02;
 /// Johnson–Cook flow stress against the formula (round-off only).
@@ -31,16 +31,16 @@ const JC_TOL: f64 = 1e-12;
 const NO_PRECURSOR_FRAC: f64 = 0.05;
 /// Initial speed of the moving block, cm/s (10 m/s: elastic for both
 /// materials, strain ~ 1e-3 of yield).
-const V0: f64 = 1.0e3;
+pub(crate) const V0: f64 = 1.0e3;
 
-struct Mat {
+pub(crate) struct Mat {
     name: &'static str,
     rho: f64,
     c0: f64,
     g: f64,
 }
 
-fn mat(name: &'static str) -> Mat {
+pub(crate) fn mat(name: &'static str) -> Mat {
     let t = sphc::materials::builtin();
     let m = t.get(t.find(name).unwrap());
     Mat {
@@ -51,7 +51,7 @@ fn mat(name: &'static str) -> Mat {
     }
 }
 
-fn run(text: &str, tag: &str) -> TempDir {
+pub(crate) fn run(text: &str, tag: &str) -> TempDir {
     let pr = sphc::problem::load_str(text, "t.inp", None).unwrap_or_else(|e| panic!("{e}\n{text}"));
     let d = TempDir::new(tag);
     sphc::driver::run_problem(&pr, d.path(), ScreenMode::Quiet, false)
@@ -97,7 +97,7 @@ fn front(dir: &std::path::Path, dump: &str, comp: usize, level: f64, band: f64) 
 /// the moving block's velocity, block lengths along x, the lateral size,
 /// extra lines.
 #[allow(clippy::too_many_arguments)]
-fn wave_deck(
+pub(crate) fn wave_deck(
     dim: usize,
     m: &str,
     dx: f64,
@@ -130,22 +130,22 @@ fn wave_deck(
 }
 
 /// Measured speed of the front between dumps 1 and 2 (times t/2 and t).
-fn speed(text: &str, tag: &str, t_end: f64, comp: usize, band: f64) -> f64 {
+pub(crate) fn speed(text: &str, tag: &str, t_end: f64, comp: usize, band: f64) -> f64 {
     let d = run(text, tag);
     let a = front(d.path(), "s.01", comp, 0.25 * V0, band);
     let b = front(d.path(), "s.02", comp, 0.25 * V0, band);
     (b - a) / (0.5 * t_end)
 }
 
-fn c_l(m: &Mat) -> f64 {
+pub(crate) fn c_l(m: &Mat) -> f64 {
     ((m.rho * m.c0 * m.c0 + 4.0 * m.g / 3.0) / m.rho).sqrt()
 }
 
-fn c_s(m: &Mat) -> f64 {
+pub(crate) fn c_s(m: &Mat) -> f64 {
     (m.g / m.rho).sqrt()
 }
 
-fn check(what: &str, m: &Mat, got: f64, want: f64, tol: f64) {
+pub(crate) fn check(what: &str, m: &Mat, got: f64, want: f64, tol: f64) {
     let err = got / want - 1.0;
     println!(
         "{what} {}: {got:.5e} vs {want:.5e} ({:+.2} %)",
@@ -332,14 +332,14 @@ pub(crate) fn ep_states(v: f64) -> EpStates {
     }
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
     assert!(!v.is_empty());
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
 }
 
 /// (x, vx, p, rho) of the last dump of inputs/flyer_ep.inp with `edits`.
-fn flyer_ep(edits: &[(&str, &str)], tag: &str) -> Vec<(f64, f64, f64, f64)> {
+pub(crate) fn flyer_ep(edits: &[(&str, &str)], tag: &str) -> Vec<(f64, f64, f64, f64)> {
     let mut text =
         std::fs::read_to_string(crate::common::runs::inputs().join("flyer_ep.inp")).unwrap();
     for (a, b) in edits {
@@ -395,7 +395,7 @@ fn flyer_fronts(want: &EpStates) -> (f64, f64) {
 
 /// The precursor at the HEL (within HEL_TOL) and the plastic state of the
 /// Hugoniot (within PLASTIC_TOL) of a flyer_ep run's last dump.
-fn check_flyer_ep(rows: &[(f64, f64, f64, f64)], want: &EpStates) {
+pub(crate) fn check_flyer_ep(rows: &[(f64, f64, f64, f64)], want: &EpStates) {
     let v = 5.0e4;
     // precursor: between the plastic shock and the elastic front, with a
     // margin of a quarter of the gap at each end (the fronts' widths)
@@ -584,7 +584,7 @@ fn restart_from_bonds(extra: &str, tag: &str) {
 /// Angular momentum L_z about the centre of mass, ω = L/I and the largest
 /// particle separation (the rod's length) of a dump; and the torque
 /// Σ m x × a of its accelerations relative to Σ m |x||a|.
-fn rod_state(path: &std::path::Path) -> (f64, f64, f64, f64) {
+pub(crate) fn rod_state(path: &std::path::Path) -> (f64, f64, f64, f64) {
     let d = sphc::dump::read_dump(path).unwrap();
     let p = &d.particles;
     let m: f64 = p.m.iter().sum();
