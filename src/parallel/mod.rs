@@ -122,6 +122,16 @@ impl Exchange for nalgebra::Matrix3<f64> {
     }
 }
 
+impl Exchange for nalgebra::Vector6<f64> {
+    const WORDS: usize = 6;
+    fn pack(&self, out: &mut Vec<u64>) {
+        out.extend(self.iter().map(|c| c.to_bits()));
+    }
+    fn unpack(w: &[u64]) -> Self {
+        nalgebra::Vector6::from_iterator(w[..6].iter().map(|&b| f64::from_bits(b)))
+    }
+}
+
 /// Something with per-particle arrays (a structure of arrays: the evolved
 /// state, its rates, the derived fields) that can hand each of them, in
 /// turn, to a [`FieldVisitor`]; an empty (switched-off) array is visited too.
