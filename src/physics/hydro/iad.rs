@@ -43,7 +43,7 @@
 use nalgebra::Matrix3;
 use rayon::prelude::*;
 
-use super::pair::{viscosity, PairParams, PairTerms, Side};
+use super::pair::{pressure_coefficients, visc_strength, viscosity, PairParams, PairTerms, Side};
 use super::{Acc, Hydro};
 use crate::fields::MIN_CHUNK;
 use crate::kernel::{Kernel, KernelChoice};
@@ -103,22 +103,15 @@ pub fn iad_pair(
     pp: &PairParams,
 ) -> PairTerms {
     let (pi, mu) = viscosity(a, b, g, pp);
-    let (pa, pb) = if pp.alt_pressure {
-        let q = 1.0 / (a.rho * b.rho);
-        (a.p * q, b.p * q)
-    } else {
-        (a.p / (a.rho * a.rho), b.p / (b.rho * b.rho))
-    };
+    let (pa, pb) = pressure_coefficients(a, b, pp);
     let gbar = 0.5 * (ga + gb);
     let vab = a.v - b.v;
-    let c = 0.5 * (a.cs + b.cs);
-    let rho = 0.5 * (a.rho + b.rho);
     PairTerms {
         dv: -b.m * (pa * ga + pb * gb + pi * gbar),
         de: b.m * (pa * vab.dot(&ga) + 0.5 * pi * vab.dot(&gbar)),
         drho: b.m * vab.dot(&ga),
         mu: mu.abs(),
-        visc: if c > 0.0 { pi * rho / (c * c) } else { 0.0 },
+        visc: visc_strength(a, b, pi),
     }
 }
 
@@ -239,29 +232,10 @@ mod tests {
     /// Round-off allowance for sums of a handful of products.
     const ROUNDOFF: f64 = 1e-12;
 
-    fn side(m: f64, rho: f64, p: f64, cs: f64, v: Vec3) -> Side {
-        Side {
-            m,
-            rho,
-            p,
-            cs,
-            v,
-            balsara: 1.0,
-        }
-    }
-
-    /// A pair with different, non-isotropic matrices on its two sides.
+    /// The kernel form's pair, with different, non-isotropic matrices on
+    /// its two sides.
     fn pair_setup() -> (Side, Side, PairGeom, Matrix3<f64>, Matrix3<f64>, f64) {
-        let a = side(0.3, 2.0, 5.0, 3.0, Vec3::new(1.0, -0.5, 0.2));
-        let b = side(0.7, 1.1, 1.5, 1.2, Vec3::new(-0.4, 0.3, 0.0));
-        let dx = Vec3::new(0.3, 0.1, -0.2);
-        let r = dx.norm();
-        let g = PairGeom {
-            dx,
-            r,
-            h: 0.5,
-            grad: -2.0 * dx / r,
-        };
+        let (a, b, g) = super::super::pair::tests::sides();
         let ca = Matrix3::new(2.0, 0.3, 0.1, 0.3, 1.5, -0.2, 0.1, -0.2, 1.8);
         let cb = Matrix3::new(1.2, -0.1, 0.0, -0.1, 2.5, 0.4, 0.0, 0.4, 0.9);
         (a, b, g, ca, cb, 0.8)

@@ -73,25 +73,42 @@ pub fn viscosity(a: &Side, b: &Side, g: &PairGeom, pp: &PairParams) -> (f64, f64
     (pi, mu)
 }
 
+/// The pressure coefficients of the pair's two sides: P_a/ρ_a², P_b/ρ_b²
+/// (eq. 4), or P_a/(ρ_a ρ_b), P_b/(ρ_a ρ_b) with `alt_pressure_term` (eq. 5).
+#[inline]
+pub fn pressure_coefficients(a: &Side, b: &Side, pp: &PairParams) -> (f64, f64) {
+    if pp.alt_pressure {
+        let q = 1.0 / (a.rho * b.rho);
+        (a.p * q, b.p * q)
+    } else {
+        (a.p / (a.rho * a.rho), b.p / (b.rho * b.rho))
+    }
+}
+
+/// Π_ij ρ̄ / c̄²: the dimensionless viscosity strength printed as `visc`.
+#[inline]
+pub fn visc_strength(a: &Side, b: &Side, pi: f64) -> f64 {
+    let c = 0.5 * (a.cs + b.cs);
+    let rho = 0.5 * (a.rho + b.rho);
+    if c > 0.0 {
+        pi * rho / (c * c)
+    } else {
+        0.0
+    }
+}
+
 /// The pair's terms for particle `a` interacting with `b`.
 #[inline]
 pub fn hydro_pair(a: &Side, b: &Side, g: &PairGeom, pp: &PairParams) -> PairTerms {
     let (pi, mu) = viscosity(a, b, g, pp);
     let vdotg = (a.v - b.v).dot(&g.grad);
-    let (pa, pb) = if pp.alt_pressure {
-        let q = 1.0 / (a.rho * b.rho);
-        (a.p * q, b.p * q)
-    } else {
-        (a.p / (a.rho * a.rho), b.p / (b.rho * b.rho))
-    };
-    let c = 0.5 * (a.cs + b.cs);
-    let rho = 0.5 * (a.rho + b.rho);
+    let (pa, pb) = pressure_coefficients(a, b, pp);
     PairTerms {
         dv: -b.m * (pa + pb + pi) * g.grad,
         de: b.m * (pa + 0.5 * pi) * vdotg,
         drho: b.m * vdotg,
         mu: mu.abs(),
-        visc: if c > 0.0 { pi * rho / (c * c) } else { 0.0 },
+        visc: visc_strength(a, b, pi),
     }
 }
 
@@ -102,13 +119,14 @@ pub fn hydro_pair_sym(a: &Side, b: &Side, g: &PairGeom, pp: &PairParams) -> (Pai
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// Round-off allowance for sums of a handful of products.
     const ROUNDOFF: f64 = 1e-12;
 
-    fn sides() -> (Side, Side, PairGeom) {
+    /// Two unequal sides and a pair geometry (the other pair tests' too).
+    pub(crate) fn sides() -> (Side, Side, PairGeom) {
         let a = Side {
             m: 0.3,
             rho: 2.0,
