@@ -989,6 +989,60 @@ mod tests {
         }
     }
 
+    /// The tree and the lists are the same in a pool of 1, 2 and 3 threads:
+    /// 70,000 points, so the top levels take the chunked partition and box
+    /// (nodes of at least 2 · PARTITION_CHUNK slots) and the nodes above
+    /// PARALLEL_SPLIT are built in parallel; clustered, with repeats.
+    #[test]
+    fn tree_and_lists_do_not_depend_on_the_thread_count() {
+        let n = 70_000;
+        assert!(n >= 2 * PARTITION_CHUNK && n > PARALLEL_SPLIT);
+        let mut unit = uniform(4242);
+        for dim in 1..=3 {
+            let mut pos = Vec::with_capacity(n);
+            let mut h = Vec::with_capacity(n);
+            for k in 0..n {
+                let mut x = Vec3::zeros();
+                for a in 0..dim {
+                    x[a] = if k % 4 == 0 {
+                        0.3 + 0.05 * unit()
+                    } else {
+                        unit()
+                    };
+                }
+                if k % 1000 == 0 {
+                    x = Vec3::new(0.25, 0.25, 0.0);
+                }
+                pos.push(x);
+                // about 10 neighbours in every dimension
+                h.push((0.7 + 0.6 * unit()) * (10.0 / n as f64).powf(1.0 / dim as f64) / 2.0);
+            }
+            let in_pool = |threads: usize| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .expect("a test thread pool");
+                pool.install(|| {
+                    let tree = Tree::build(&pos, &h, dim);
+                    let lists = neighbour_lists(&tree, &pos, &h, n, 2.0);
+                    (tree, lists)
+                })
+            };
+            let (one, one_lists) = in_pool(1);
+            assert!(one_lists.n_pairs() > 5 * n, "{dim}D: too few pairs to test");
+            for threads in [2, 3] {
+                let (par, par_lists) = in_pool(threads);
+                assert_eq!(par.perm, one.perm, "{dim}D {threads} threads");
+                assert_eq!(par.packed, one.packed, "{dim}D {threads} threads");
+                assert_eq!(canonical(&par), canonical(&one), "{dim}D {threads} threads");
+                assert!(
+                    par_lists == one_lists,
+                    "{dim}D {threads} threads: lists differ"
+                );
+            }
+        }
+    }
+
     /// The parallel split gives the serial build's tree (same slots, same
     /// boxes, same shape) and the same lists; clustered points with
     /// coincident ones exercise the one-child and degenerate-box cases.

@@ -48,6 +48,9 @@ pub mod wall_layer;
 use std::fmt::Debug;
 use std::sync::Arc;
 
+use rayon::prelude::*;
+
+use crate::fields::MIN_CHUNK;
 use crate::particles::Vec3;
 
 pub use ambient::{Ambient, FarField};
@@ -233,6 +236,15 @@ impl Ghosts {
         self.src.clear();
         self.mask.clear();
     }
+    /// Room for `more` ghosts, exactly (no doubling: the ghosts are held
+    /// for many evaluations).
+    fn reserve_exact(&mut self, more: usize) {
+        self.x.reserve_exact(more);
+        self.v.reserve_exact(more);
+        self.h.reserve_exact(more);
+        self.src.reserve_exact(more);
+        self.mask.reserve_exact(more);
+    }
     fn push(&mut self, x: Vec3, v: Vec3, h: f64, src: u32, mask: u8) {
         self.x.push(x);
         self.v.push(v);
@@ -280,7 +292,12 @@ impl Boundaries {
         if self.kinds.is_empty() {
             return;
         }
-        let hmax = h.iter().cloned().fold(0.0, f64::max);
+        // maxima are exact, so the parallel reductions are the serial folds
+        let hmax = h
+            .par_iter()
+            .with_min_len(MIN_CHUNK)
+            .cloned()
+            .reduce(|| 0.0, f64::max);
         for (w, b) in self.kinds.iter().enumerate() {
             if !b.makes_ghosts() {
                 continue;
@@ -291,26 +308,46 @@ impl Boundaries {
                 .enumerate()
                 .filter(|(_, k)| k.axis() == b.axis())
                 .fold(0u8, |m, (k, _)| m | (1 << k));
-            let crossing = x.iter().map(|p| -b.distance(p)).fold(0.0, f64::max);
+            let crossing = x
+                .par_iter()
+                .with_min_len(MIN_CHUNK)
+                .map(|p| -b.distance(p))
+                .reduce(|| 0.0, f64::max);
             let reach = |hi: f64| (1.0 + skin) * (hi + hmax) + crossing;
             let n_prev = out.len();
             if self.layer(w, b.as_ref(), same_axis, x, v, h, reach(hmax), out) {
                 continue;
             }
             // image real particles, then the ghosts made by earlier
-            // boundaries, by the same test
-            for i in 0..x.len() {
-                if b.wants_image(&x[i], reach(h[i])) {
+            // boundaries, by the same test; tested in parallel, collected
+            // in index order (so in the order of a serial scan)
+            let reals: Vec<(Vec3, Vec3, u32)> = (0..x.len())
+                .into_par_iter()
+                .with_min_len(MIN_CHUNK)
+                .filter(|&i| b.wants_image(&x[i], reach(h[i])))
+                .map(|i| {
                     let (gx, gv) = b.image(x[i], v[i]);
-                    out.push(gx, gv, h[i], i as u32, 1 << w);
-                }
+                    (gx, gv, i as u32)
+                })
+                .collect();
+            let earlier: Vec<(Vec3, Vec3, usize)> = (0..n_prev)
+                .into_par_iter()
+                .with_min_len(MIN_CHUNK)
+                .filter(|&g| {
+                    out.mask[g] & same_axis == 0 && b.wants_image(&out.x[g], reach(out.h[g]))
+                })
+                .map(|g| {
+                    let (ix, iv) = b.image(out.x[g], out.v[g]);
+                    (ix, iv, g)
+                })
+                .collect();
+            out.reserve_exact(reals.len() + earlier.len());
+            for (gx, gv, i) in reals {
+                out.push(gx, gv, h[i as usize], i, 1 << w);
             }
-            for g in 0..n_prev {
-                let (gx, gv, gh, gs, gm) = (out.x[g], out.v[g], out.h[g], out.src[g], out.mask[g]);
-                if gm & same_axis == 0 && b.wants_image(&gx, reach(gh)) {
-                    let (ix, iv) = b.image(gx, gv);
-                    out.push(ix, iv, gh, gs, gm | (1 << w));
-                }
+            for (ix, iv, g) in earlier {
+                let (gh, gs, gm) = (out.h[g], out.src[g], out.mask[g]);
+                out.push(ix, iv, gh, gs, gm | (1 << w));
             }
         }
     }
@@ -357,18 +394,24 @@ impl Boundaries {
     /// Move existing ghosts with their sources: the same images, applied in
     /// boundary order, to the sources' current position and velocity.
     pub fn update_ghosts(&self, x: &[Vec3], v: &[Vec3], h: &[f64], g: &mut Ghosts) {
-        for k in 0..g.len() {
-            let i = g.src[k] as usize;
-            let (mut gx, mut gv) = (x[i], v[i]);
-            for (w, b) in self.kinds.iter().enumerate() {
-                if g.mask[k] & (1 << w) != 0 {
-                    (gx, gv) = b.image(gx, gv);
+        // each ghost from its own source only: parallel, same values
+        g.x.par_iter_mut()
+            .zip(g.v.par_iter_mut())
+            .zip(g.h.par_iter_mut())
+            .zip(g.src.par_iter().zip(g.mask.par_iter()))
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(((gx, gv), gh), (&src, &mask))| {
+                let i = src as usize;
+                let (mut px, mut pv) = (x[i], v[i]);
+                for (w, b) in self.kinds.iter().enumerate() {
+                    if mask & (1 << w) != 0 {
+                        (px, pv) = b.image(px, pv);
+                    }
                 }
-            }
-            g.x[k] = gx;
-            g.v[k] = gv;
-            g.h[k] = h[i];
-        }
+                *gx = px;
+                *gv = pv;
+                *gh = h[i];
+            });
     }
 
     /// The image at ghost `k` of a rate vector `a` of its source at `x`

@@ -18,7 +18,10 @@
 //! shares the particles in equal counts). The skin test is each rank's test
 //! of its share, and-ed over the ranks: the test over every particle.
 
+use rayon::prelude::*;
+
 use crate::boundary::{Boundaries, Ghosts};
+use crate::fields::MIN_CHUNK;
 use crate::kernel::{Kernel, KernelChoice};
 use crate::parallel::Split;
 use crate::particles::{Evolved, Vec3};
@@ -73,10 +76,14 @@ pub fn build(
         boundaries.make_ghosts(&s.x, &s.v, &s.h, SKIN, &mut scratch.ghosts);
     }
     let g = &scratch.ghosts;
+    // exact room: a doubled capacity would be held for the whole run
+    let entries = n + g.len();
     scratch.pos.clear();
+    scratch.pos.reserve_exact(entries);
+    scratch.h.clear();
+    scratch.h.reserve_exact(entries);
     scratch.pos.extend_from_slice(&s.x);
     scratch.pos.extend_from_slice(&g.x);
-    scratch.h.clear();
     scratch.h.extend_from_slice(&s.h);
     scratch.h.extend_from_slice(&g.h);
     if !reuse {
@@ -90,10 +97,16 @@ fn within_skin(s: &Evolved, scratch: &Scratch) -> bool {
     let Some(share) = &scratch.share else {
         return false;
     };
-    share.mine().zip(0..).all(|(i, k)| {
-        (s.x[i] - scratch.x_ref[k]).norm() + (s.h[i] - scratch.h_ref[k]).max(0.0)
-            <= SKIN * scratch.h_ref[k]
-    })
+    let first = share.mine().start;
+    share
+        .mine()
+        .into_par_iter()
+        .with_min_len(MIN_CHUNK)
+        .all(|i| {
+            let k = i - first;
+            (s.x[i] - scratch.x_ref[k]).norm() + (s.h[i] - scratch.h_ref[k]).max(0.0)
+                <= SKIN * scratch.h_ref[k]
+        })
 }
 
 /// `ok` of every rank, and-ed (exact; `ok` itself on one rank).
