@@ -39,12 +39,13 @@ fn main() {
         let (x, h) = lattice(dim, side, hdx);
         let tree = Tree::build(&x, &h, dim);
         let lists = neighbour_lists(&tree, &x, &h, x.len(), SUPPORT);
+        let lists: Vec<Vec<u32>> = (0..x.len()).map(|i| lists.list(i)).collect();
         println!("{dim}D lattice, {} particles, h = {hdx} spacings:", x.len());
         for parts in [2usize, 4, 8, 16, 64] {
-            let p = Partition::of(&x, dim, parts, |i| lists.of(i).len());
+            let p = Partition::of(&x, dim, parts, |i| lists[i].len());
             let owner = p.owners();
             let halos: Vec<usize> = (0..parts)
-                .map(|r| halo(&p, &owner, r, |i| lists.of(i)).len())
+                .map(|r| halo(&p, &owner, r, |i| &lists[i][..]).len())
                 .collect();
             let max = *halos.iter().max().unwrap_or(&0);
             let owned = x.len() / parts;

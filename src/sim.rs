@@ -355,7 +355,7 @@ fn smooth_energy(spec: &RunSpec, p: &mut Particles) {
             // e_i + Σ w (e_j − e_i) / Σ w: exactly e_i where the field is uniform
             let mut num = 0.0;
             let mut den = p.m[i] / p.rho[i] * k.w(0.0, p.s.h[i]);
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 let w = k.w((p.s.x[i] - p.s.x[j]).norm(), 0.5 * (p.s.h[i] + p.s.h[j])) * p.m[j]
                     / p.rho[j];

@@ -343,16 +343,19 @@ impl Tree {
 
     /// Neighbour lists of the query particles (index in `query`) in leaf
     /// `id`: one tree walk for the whole leaf collects the leaves within
-    /// reach of its box, then each particle scans those. Appends each list,
-    /// sorted, to `flat` and its (i, length) to `heads`.
+    /// reach of its box, then each particle scans those. Each list is
+    /// sorted in `list` and appended, encoded ([`encode_list`]), to `flat`;
+    /// its (i, length, words) to `heads`.
+    #[allow(clippy::too_many_arguments)]
     fn leaf_lists<'a>(
         &'a self,
         id: u32,
         near: &mut Vec<&'a Node>,
         query: &std::ops::Range<usize>,
         support: f64,
-        heads: &mut Vec<(u32, u32)>,
-        flat: &mut Vec<u32>,
+        list: &mut Vec<u32>,
+        heads: &mut Vec<(u32, u32, u32)>,
+        flat: &mut Vec<u16>,
     ) {
         let leaf = &self.nodes[id as usize];
         let members = &self.perm[leaf.start as usize..leaf.end as usize];
@@ -375,7 +378,7 @@ impl Tree {
             }
             let [x, y, z, hi] = self.packed[s];
             let xa = [x, y, z];
-            let before = flat.len();
+            list.clear();
             for node in near.iter() {
                 let reach = half * (hi + node.hmax);
                 if node.dist2(&xa) >= reach * reach {
@@ -384,12 +387,14 @@ impl Tree {
                 let range = node.start as usize..node.end as usize;
                 for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
                     if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
-                        flat.push(j);
+                        list.push(j);
                     }
                 }
             }
-            flat[before..].sort_unstable();
-            heads.push((i, (flat.len() - before) as u32));
+            list.sort_unstable();
+            let before = flat.len();
+            encode_list(list, flat);
+            heads.push((i, list.len() as u32, (flat.len() - before) as u32));
         }
     }
 }
@@ -772,29 +777,154 @@ fn merge_box(a: NodeBox, b: NodeBox) -> NodeBox {
 /// The lists stay in the blocks the parallel build wrote them in (one per
 /// work item, lists in visit order) and each particle records where its
 /// list is: no list is copied into a combined array, so building the lists
-/// needs their memory once, not twice.
+/// needs their memory once, not twice. A list is held encoded
+/// ([`encode_list`]): its first index in two 16-bit words, then the gaps
+/// to the next index, one word each (three for a gap of 2^16 − 1 or more).
+/// Particles that are near in space are near in index in the decks'
+/// lattices (filled row by row), so almost every gap takes one word: 2
+/// bytes per candidate instead of 4.
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
-    blocks: Vec<Vec<u32>>,
-    /// Particle i's list is `blocks[b][o..o + len]` for
-    /// `at[i - first] = (b, o, len)`.
+    blocks: Vec<Vec<u16>>,
+    /// Particle i's list is `len` indices encoded from `blocks[b][o..]`
+    /// for `at[i - first] = (b, o, len)`.
     at: Vec<(u32, u32, u32)>,
     /// The first query particle.
     first: usize,
 }
 
+/// The word that announces a gap written in the two words after it.
+const LONG_GAP: u16 = u16::MAX;
+
+/// Appends the encoding of `list` (ascending, unique) to `out`: the first
+/// index as (low, high) 16-bit words, then each gap j_k − j_(k−1) ≥ 1 as
+/// one word if it is below [`LONG_GAP`], else as [`LONG_GAP`], low, high.
+pub fn encode_list(list: &[u32], out: &mut Vec<u16>) {
+    let Some((&first, rest)) = list.split_first() else {
+        return;
+    };
+    out.extend_from_slice(&[first as u16, (first >> 16) as u16]);
+    let mut prev = first;
+    for &j in rest {
+        debug_assert!(j > prev, "a list is ascending and unique");
+        let gap = j - prev;
+        if gap < u32::from(LONG_GAP) {
+            out.push(gap as u16);
+        } else {
+            out.extend_from_slice(&[LONG_GAP, gap as u16, (gap >> 16) as u16]);
+        }
+        prev = j;
+    }
+}
+
+/// The neighbours of one particle, decoded in ascending order.
+#[derive(Debug, Clone)]
+pub struct Neighbours<'a> {
+    words: &'a [u16],
+    left: usize,
+    next: u32,
+}
+
+impl Iterator for Neighbours<'_> {
+    type Item = u32;
+    #[inline(always)]
+    fn next(&mut self) -> Option<u32> {
+        if self.left == 0 {
+            return None;
+        }
+        let j = self.next;
+        self.left -= 1;
+        if self.left > 0 {
+            let (gap, used) = match self.words {
+                [LONG_GAP, lo, hi, ..] => (u32::from(*lo) | u32::from(*hi) << 16, 3),
+                [g, ..] => (u32::from(*g), 1),
+                [] => unreachable!("a list holds the words of its length"),
+            };
+            self.words = &self.words[used..];
+            self.next = j + gap;
+        }
+        Some(j)
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.left, Some(self.left))
+    }
+}
+
+impl ExactSizeIterator for Neighbours<'_> {}
+
 impl NeighbourList {
     /// Neighbours of particle i, ascending.
     #[inline]
-    pub fn of(&self, i: usize) -> &[u32] {
+    pub fn of(&self, i: usize) -> Neighbours<'_> {
         let (b, o, len) = self.at[i - self.first];
-        &self.blocks[b as usize][o as usize..(o + len) as usize]
+        let words = &self.blocks[b as usize][o as usize..];
+        if len == 0 {
+            return Neighbours {
+                words,
+                left: 0,
+                next: 0,
+            };
+        }
+        Neighbours {
+            words: &words[2..],
+            left: len as usize,
+            next: u32::from(words[0]) | u32::from(words[1]) << 16,
+        }
+    }
+
+    /// Neighbours of particle i, ascending, as a vector.
+    pub fn list(&self, i: usize) -> Vec<u32> {
+        self.of(i).collect()
+    }
+
+    /// The number of neighbours of particle i.
+    #[inline]
+    pub fn count(&self, i: usize) -> usize {
+        self.at[i - self.first].2 as usize
+    }
+
+    /// Calls `f` on particle i's neighbours in ascending order, `B` (or,
+    /// last, fewer) at a time: the batches of the pair loops, decoded into
+    /// a buffer on the stack.
+    #[inline(always)]
+    pub fn for_each_batch<const B: usize>(&self, i: usize, mut f: impl FnMut(&[u32])) {
+        let (b, o, len) = self.at[i - self.first];
+        if len == 0 {
+            return;
+        }
+        let words = &self.blocks[b as usize][o as usize..];
+        let mut js = [0u32; B];
+        let mut j = u32::from(words[0]) | u32::from(words[1]) << 16;
+        let mut w = 2;
+        js[0] = j;
+        let mut n = 1;
+        let mut left = len as usize - 1;
+        loop {
+            while n < B && left > 0 {
+                let gap = if words[w] == LONG_GAP {
+                    w += 3;
+                    u32::from(words[w - 2]) | u32::from(words[w - 1]) << 16
+                } else {
+                    w += 1;
+                    u32::from(words[w - 1])
+                };
+                j += gap;
+                js[n] = j;
+                n += 1;
+                left -= 1;
+            }
+            f(&js[..n]);
+            if left == 0 {
+                return;
+            }
+            n = 0;
+        }
     }
 
     /// Total number of (i, j) entries (each symmetric pair between two
     /// query particles counts twice).
     pub fn n_pairs(&self) -> usize {
-        self.blocks.iter().map(Vec::len).sum()
+        self.at.iter().map(|&(_, _, len)| len as usize).sum()
     }
 
     /// Number of query particles.
@@ -813,7 +943,7 @@ impl NeighbourList {
 
     /// Bytes held by the lists and their index.
     pub fn bytes(&self) -> usize {
-        self.blocks.iter().map(|b| 4 * b.capacity()).sum::<usize>() + 12 * self.at.capacity()
+        self.blocks.iter().map(|b| 2 * b.capacity()).sum::<usize>() + 12 * self.at.capacity()
     }
 }
 
@@ -821,13 +951,14 @@ impl NeighbourList {
 /// they are stored).
 impl PartialEq for NeighbourList {
     fn eq(&self, other: &Self) -> bool {
-        self.queries() == other.queries() && self.queries().all(|i| self.of(i) == other.of(i))
+        self.queries() == other.queries() && self.queries().all(|i| self.of(i).eq(other.of(i)))
     }
 }
 impl Eq for NeighbourList {}
 
-/// One work item's output: (i, list length) in visit order, and the lists.
-type TaskLists = (Vec<(u32, u32)>, Vec<u32>);
+/// One work item's output: (i, list length, words) in visit order, and the
+/// encoded lists.
+type TaskLists = (Vec<(u32, u32, u32)>, Vec<u16>);
 
 /// Parallel (rayon) construction; identical output for any thread count.
 /// Work runs leaf by leaf in tree order, in fixed groups of
@@ -863,8 +994,11 @@ pub fn neighbour_lists_of(
             let mut heads = Vec::new();
             let mut flat = Vec::new();
             let mut near = Vec::new();
+            let mut list = Vec::new();
             for &id in ids {
-                tree.leaf_lists(id, &mut near, &query, support, &mut heads, &mut flat);
+                tree.leaf_lists(
+                    id, &mut near, &query, support, &mut list, &mut heads, &mut flat,
+                );
             }
             // the growth slack goes before the next blocks are built
             flat.shrink_to_fit();
@@ -879,9 +1013,9 @@ pub fn neighbour_lists_of(
     let mut blocks = Vec::with_capacity(groups.len());
     for (b, (heads, flat)) in groups.into_iter().enumerate() {
         let mut off = 0u32;
-        for (i, c) in heads {
+        for (i, c, words) in heads {
             at[i as usize - query.start] = (b as u32, off, c);
-            off += c;
+            off += words;
         }
         blocks.push(flat);
     }
@@ -896,18 +1030,20 @@ pub fn neighbour_lists_of(
 pub fn brute_force_lists(pos: &[Vec3], h: &[f64], n_query: usize, support: f64) -> NeighbourList {
     debug_assert!(n_query <= pos.len());
     let mut at = Vec::with_capacity(n_query);
+    let mut words = Vec::new();
     let mut j = Vec::new();
     for i in 0..n_query {
-        let before = j.len();
+        j.clear();
         for k in 0..pos.len() {
             if k != i && interacts(&pos[i], &pos[k], h[i], h[k], support) {
                 j.push(k as u32);
             }
         }
-        at.push((0, before as u32, (j.len() - before) as u32));
+        at.push((0, words.len() as u32, j.len() as u32));
+        encode_list(&j, &mut words);
     }
     NeighbourList {
-        blocks: vec![j],
+        blocks: vec![words],
         at,
         first: 0,
     }
@@ -989,6 +1125,72 @@ mod tests {
         }
     }
 
+    /// The encoded lists give back their indices, one at a time and in
+    /// batches of every size: gaps of one word (up to 2^16 − 2), the gap
+    /// equal to the escape word (2^16 − 1) and longer ones, first indices
+    /// above 2^16 and up to u32::MAX, empty and one-entry lists.
+    #[test]
+    fn encoded_lists_decode_to_their_indices() {
+        let long = u32::from(LONG_GAP);
+        let lists: Vec<Vec<u32>> = vec![
+            vec![],
+            vec![0],
+            vec![u32::MAX],
+            vec![70_000, 70_001, 70_001 + long - 1, 70_001 + 2 * long - 1],
+            vec![
+                3,
+                3 + long,
+                3 + 2 * long + 1,
+                5_000_000,
+                u32::MAX - 1,
+                u32::MAX,
+            ],
+            (0..200).map(|k| 17 * k * k + k).collect(),
+        ];
+        let mut words = Vec::new();
+        let mut at = Vec::new();
+        for l in &lists {
+            at.push((0, words.len() as u32, l.len() as u32));
+            encode_list(l, &mut words);
+        }
+        // one word per short gap, three per long one, two for the first
+        assert_eq!(
+            words.len(),
+            2 + 2 + (2 + 1 + 1 + 3) + (2 + 3 + 3 + 3 + 3 + 1) + (2 + 199)
+        );
+        let nl = NeighbourList {
+            blocks: vec![words],
+            at,
+            first: 0,
+        };
+        for (i, l) in lists.iter().enumerate() {
+            assert_eq!(&nl.list(i), l, "list {i}");
+            assert_eq!(nl.of(i).len(), l.len());
+            assert_eq!(nl.count(i), l.len());
+            let batched = |b: usize| {
+                let mut got = Vec::new();
+                let mut sizes = Vec::new();
+                let mut take = |c: &[u32]| {
+                    sizes.push(c.len());
+                    got.extend_from_slice(c);
+                };
+                match b {
+                    1 => nl.for_each_batch::<1>(i, &mut take),
+                    3 => nl.for_each_batch::<3>(i, &mut take),
+                    _ => nl.for_each_batch::<32>(i, &mut take),
+                }
+                (got, sizes)
+            };
+            for b in [1, 3, 32] {
+                let (got, sizes) = batched(b);
+                assert_eq!(&got, l, "list {i} in batches of {b}");
+                // full batches, the last one possibly short, none empty
+                assert!(sizes.iter().rev().skip(1).all(|&n| n == b));
+                assert!(sizes.iter().all(|&n| (1..=b).contains(&n)));
+            }
+        }
+    }
+
     /// The tree and the lists are the same in a pool of 1, 2 and 3 threads:
     /// 70,000 points, so the top levels take the chunked partition and box
     /// (nodes of at least 2 · PARTITION_CHUNK slots) and the nodes above
@@ -996,7 +1198,7 @@ mod tests {
     #[test]
     fn tree_and_lists_do_not_depend_on_the_thread_count() {
         let n = 70_000;
-        assert!(n >= 2 * PARTITION_CHUNK && n > PARALLEL_SPLIT);
+        assert!(n >= 2 * PARTITION_CHUNK, "the top levels take the chunked path");
         let mut unit = uniform(4242);
         for dim in 1..=3 {
             let mut pos = Vec::with_capacity(n);

@@ -207,11 +207,7 @@ impl BondStore {
         let mut ends: Vec<[u32; 2]> = Vec::new();
         let mut cand: Vec<(f64, u32)> = Vec::new();
         for i in 0..n {
-            let real = nl
-                .of(i)
-                .iter()
-                .copied()
-                .filter(|&j| (j as usize) < n && j as usize != i);
+            let real = nl.of(i).filter(|&j| (j as usize) < n && j as usize != i);
             match rule {
                 BondRule::All => ends.extend(real.map(|j| [(i as u32).min(j), (i as u32).max(j)])),
                 BondRule::Nearest(k) => {

@@ -137,7 +137,7 @@ fn rebuild(kernel: &KernelChoice, dim: usize, s: &Evolved, scratch: &mut Scratch
     scratch.x_ref = s.x[share.mine()].to_vec();
     scratch.h_ref = s.h[share.mine()].to_vec();
     scratch.next_share = (share.parts() > 1).then(|| {
-        let counts = share.gather(share.mine().map(|i| scratch.nl.of(i).len()).collect());
+        let counts = share.gather(share.mine().map(|i| scratch.nl.count(i)).collect());
         Split::of(n, |i| counts[i])
     });
     scratch.share = Some(share);
@@ -214,7 +214,7 @@ impl<'a> Neighbourhood<'a> {
     /// The number of candidate neighbours of real particle i of this
     /// rank's share (the work of its sums).
     pub fn candidates(&self, i: usize) -> usize {
-        self.nl.of(i).len()
+        self.nl.count(i)
     }
 
     /// The real particles whose lists this rank holds: every pass over the
@@ -257,7 +257,7 @@ impl<'a> Neighbourhood<'a> {
     #[inline]
     pub fn for_each_pair(&self, i: usize, mut f: impl FnMut(usize, f64, f64)) {
         let (xi, hi) = (self.pos[i], self.h[i]);
-        for &j in self.nl.of(i) {
+        for j in self.nl.of(i) {
             let j = j as usize;
             let hj = self.h[j];
             let Some(r2) = reach2(&(xi - self.pos[j]), hi, hj, self.support) else {
@@ -293,7 +293,7 @@ impl<'a> Neighbourhood<'a> {
     fn density_sum_plain<K: Kernel>(&self, k: &K, i: usize, m: &[f64]) -> f64 {
         let (xi, hi) = (self.pos[i], self.h[i]);
         let mut sum = m[i] * k.w(0.0, hi);
-        for &j in self.nl.of(i) {
+        for j in self.nl.of(i) {
             let j = j as usize;
             let hj = self.h[j];
             let (r2, inside) = pair_r2(&(xi - self.pos[j]), hi, hj, self.support);
@@ -309,7 +309,7 @@ impl<'a> Neighbourhood<'a> {
     #[inline(always)]
     fn grad_pairs_plain<K: Kernel>(&self, k: &K, i: usize, mut f: impl FnMut(usize, &PairGeom)) {
         let (xi, hi) = (self.pos[i], self.h[i]);
-        for &j in self.nl.of(i) {
+        for j in self.nl.of(i) {
             let dx = xi - self.pos[j as usize];
             let hj = self.h[j as usize];
             let (r2, inside) = pair_r2(&dx, hi, hj, self.support);
@@ -341,7 +341,7 @@ impl<'a> Neighbourhood<'a> {
         let mut hs = [0.0; B];
         let mut ms = [0.0; B];
         let mut terms = [0.0; B];
-        for chunk in self.nl.of(i).chunks(B) {
+        self.nl.for_each_batch::<B>(i, |chunk| {
             let mut n = 0;
             for &j in chunk {
                 let j = j as usize;
@@ -361,7 +361,7 @@ impl<'a> Neighbourhood<'a> {
             for &t in &terms[..n] {
                 sum += t;
             }
-        }
+        });
         sum
     }
 
@@ -399,7 +399,7 @@ impl<'a> Neighbourhood<'a> {
         let mut hs = [0.0; B];
         let mut rs = [0.0; B];
         let mut scale = [0.0; B];
-        for chunk in self.nl.of(i).chunks(B) {
+        self.nl.for_each_batch::<B>(i, |chunk| {
             let mut n = 0;
             for &j in chunk {
                 let dx = xi - self.pos[j as usize];
@@ -431,7 +431,7 @@ impl<'a> Neighbourhood<'a> {
                 };
                 f(js[q] as usize, &geom);
             }
-        }
+        });
     }
 
     /// W(0, h_i): the self term of a density sum.

@@ -482,7 +482,7 @@ fn from_neighbour_lists_equals_a_brute_force_pair_search() {
             let tree = Tree::build(&x, &h, dim);
             let nl = neighbour_lists(&tree, &x, &h, n, SUPPORT);
             assert!(
-                (0..n).any(|i| nl.of(i).iter().any(|&j| j as usize >= n)),
+                (0..n).any(|i| nl.of(i).any(|j| j as usize >= n)),
                 "some list holds a ghost, so excluding them is tested"
             );
             for rule in [BondRule::All, BondRule::Nearest(1), BondRule::Nearest(4)] {
@@ -497,7 +497,7 @@ fn from_neighbour_lists_equals_a_brute_force_pair_search() {
                 if let BondRule::Nearest(k) = rule {
                     // Every particle has at least min(k, list of reals) bonds.
                     for i in 0..n {
-                        let reals = nl.of(i).iter().filter(|&&j| (j as usize) < n).count();
+                        let reals = nl.of(i).filter(|&j| (j as usize) < n).count();
                         assert!(s.of(i).len() >= k.min(reals));
                     }
                 }

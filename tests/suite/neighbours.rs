@@ -66,7 +66,7 @@ fn clustered(seed: u64, n: usize, dim: usize) -> (Vec<Vec3>, Vec<f64>) {
 fn assert_same(tree: &NeighbourList, brute: &NeighbourList, what: &str) {
     assert_eq!(tree.len(), brute.len(), "{what}");
     for i in 0..brute.len() {
-        assert_eq!(tree.of(i), brute.of(i), "{what}: particle {i}");
+        assert_eq!(tree.list(i), brute.list(i), "{what}: particle {i}");
     }
     assert_eq!(tree, brute, "{what}");
 }
@@ -98,8 +98,12 @@ fn a_range_of_queries_gets_the_whole_sets_lists() {
             assert!(range.is_empty() || got.n_pairs() > 0, "dim {dim}: vacuous");
             let mut entries = 0;
             for i in range.clone() {
-                assert_eq!(got.of(i), want.of(i), "dim {dim} {range:?}: particle {i}");
-                entries += want.of(i).len();
+                assert_eq!(
+                    got.list(i),
+                    want.list(i),
+                    "dim {dim} {range:?}: particle {i}"
+                );
+                entries += want.count(i);
             }
             assert_eq!(got.n_pairs(), entries, "dim {dim} {range:?}: extra lists");
         }
@@ -114,7 +118,7 @@ fn uniform_sets_match_brute_force() {
             if n == 1 {
                 let tree = Tree::build(&pos, &h, dim);
                 let l = neighbour_lists(&tree, &pos, &h, 1, SUPPORT);
-                assert_eq!((l.len(), l.of(0)), (1, &[][..]));
+                assert_eq!((l.len(), l.list(0)), (1, vec![]));
                 continue;
             }
             let n_query = n;
@@ -152,7 +156,7 @@ fn all_coincident_particles_see_each_other() {
         let l = neighbour_lists(&tree, &pos, &h, n, SUPPORT);
         assert_eq!(l.n_pairs(), n * (n - 1));
         let others: Vec<u32> = (1..n as u32).collect();
-        assert_eq!(l.of(0), &others[..]);
+        assert_eq!(l.list(0), others);
     }
 }
 
@@ -174,10 +178,10 @@ fn one_huge_h_reaches_everyone() {
         check_against_brute(&pos, &h, dim, 1000, &format!("huge h {dim}D"));
         let tree = Tree::build(&pos, &h, dim);
         let l = neighbour_lists(&tree, &pos, &h, 1000, SUPPORT);
-        assert_eq!(l.of(500).len(), 999);
+        assert_eq!(l.count(500), 999);
         assert!((0..1000)
             .filter(|&i| i != 500)
-            .all(|i| l.of(i).contains(&500)));
+            .all(|i| l.list(i).contains(&500)));
     }
 }
 
@@ -205,7 +209,7 @@ fn lattice_counts_match_hand_counts() {
             .iter()
             .position(|p| (0..dim).all(|a| p[a] == (side / 2) as f64))
             .unwrap();
-        assert_eq!(l.of(centre).len(), want, "dim {dim} h {hh}");
+        assert_eq!(l.count(centre), want, "dim {dim} h {hh}");
     }
 }
 
@@ -216,10 +220,10 @@ fn lists_are_symmetric() {
         let tree = Tree::build(&pos, &h, dim);
         let l = neighbour_lists(&tree, &pos, &h, pos.len(), SUPPORT);
         for i in 0..pos.len() {
-            for &j in l.of(i) {
-                assert!(l.of(j as usize).binary_search(&(i as u32)).is_ok());
+            for j in l.of(i) {
+                assert!(l.list(j as usize).binary_search(&(i as u32)).is_ok());
             }
-            assert!(l.of(i).windows(2).all(|w| w[0] < w[1]), "sorted, unique");
+            assert!(l.list(i).windows(2).all(|w| w[0] < w[1]), "sorted, unique");
         }
     }
 }
@@ -233,7 +237,7 @@ fn for_each_neighbour_visits_each_once() {
         let mut got = Vec::new();
         tree.for_each_neighbour(&pos, &h, i, SUPPORT, |j| got.push(j as u32));
         got.sort_unstable();
-        assert_eq!(&got[..], want.of(i));
+        assert_eq!(got, want.list(i));
     }
 }
 

@@ -361,7 +361,7 @@ impl Strength {
         let nl = neighbour_lists(&tree, view.x, view.h, n, kernel.support());
         let mut pairs = Vec::new();
         for i in 0..n {
-            for &j in nl.of(i) {
+            for j in nl.of(i) {
                 let j = j as usize;
                 if j > i && j < n && self.law(view.region[i], view.region[j]).is_some() {
                     pairs.push((i as u32, j as u32));
