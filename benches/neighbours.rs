@@ -5,6 +5,11 @@
 //! `cargo bench --bench neighbours` runs N = 1e3 … 1e5; pass `--big` (after
 //! `--`) or set `SPHC_BENCH_BIG=1` to add N = 1e6; `SPHC_BENCH_DIM=3` runs
 //! one dimension only.
+//!
+//! Then the candidate lists of a run: a 3D lattice perturbed by 0.1 spacing
+//! (the grind decks of `benches/grind.rs`), h = 1.3 spacings, the pair rule
+//! with the lists' skin ((1 + 0.2) · 2 h̄: about 127 candidates), 46³ and,
+//! with `--big`, 100³ particles.
 
 use std::time::Instant;
 
@@ -105,5 +110,49 @@ fn main() {
                 cpu
             );
         }
+    }
+    println!("3D lattice, h = 1.3 spacings, support (1 + skin) 2 = 2.4:");
+    let mut sides = vec![46];
+    if big {
+        sides.push(100);
+    }
+    for side in sides {
+        let mut rng = Rng(side as u64);
+        let mut pos = Vec::with_capacity(side * side * side);
+        for a in 0..side {
+            for b in 0..side {
+                for c in 0..side {
+                    let mut jitter = || 0.1 * (rng.unit() - 0.5);
+                    pos.push(Vec3::new(
+                        a as f64 + jitter(),
+                        b as f64 + jitter(),
+                        c as f64 + jitter(),
+                    ));
+                }
+            }
+        }
+        let n = pos.len();
+        let h = vec![1.3; n];
+        let c0 = cpu_seconds();
+        let t0 = Instant::now();
+        let tree = Tree::build(&pos, &h, 3);
+        let build = t0.elapsed();
+        let t1 = Instant::now();
+        let lists = neighbour_lists(&tree, &pos, &h, n, 1.2 * SUPPORT);
+        let query = t1.elapsed();
+        let cpu = match (c0, cpu_seconds()) {
+            (Some(a), Some(b)) => format!("{:.0}", (b - a) * 1e9 / n as f64),
+            _ => "-".to_string(),
+        };
+        println!(
+            "{:>3} {:>9} {:>10.2} {:>10.2} {:>10.1} {:>12.0} {:>12}",
+            3,
+            n,
+            build.as_secs_f64() * 1e3,
+            query.as_secs_f64() * 1e3,
+            lists.n_pairs() as f64 / n as f64,
+            (build + query).as_secs_f64() * 1e9 / n as f64,
+            cpu
+        );
     }
 }

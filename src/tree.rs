@@ -1198,7 +1198,10 @@ mod tests {
     #[test]
     fn tree_and_lists_do_not_depend_on_the_thread_count() {
         let n = 70_000;
-        assert!(n >= 2 * PARTITION_CHUNK, "the top levels take the chunked path");
+        assert!(
+            n >= 2 * PARTITION_CHUNK,
+            "the top levels take the chunked path"
+        );
         let mut unit = uniform(4242);
         for dim in 1..=3 {
             let mut pos = Vec::with_capacity(n);
