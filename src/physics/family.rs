@@ -206,19 +206,35 @@ pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Rows {
         .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
-        .map(|i| {
-            let a = &sides[i];
-            let mut sum = F::Sum::default();
-            // the pair terms inlined into the loop: the sums stay in registers
-            ctx.nb.for_each_grad_pair(
-                i,
-                #[inline(always)]
-                |j, g| fam.pair(a, &sides[j], g, j, &mut sum),
-            );
-            let mut row = Row::default();
-            fam.finish(i, &sum, ctx, &mut row);
-            row
-        })
+        .map(|i| row_of(fam, ctx, &sides, i))
         .collect();
     Rows { split, rows }
+}
+
+/// The fused loop of [`force_pass`] for the real particles `due` only (in
+/// that order; one rank): `rows[k]` is the row of particle `due[k]`, the
+/// same terms in the same order as [`force_pass`] gives it (individual
+/// time steps, src/block.rs).
+pub fn force_pass_of<F: Family>(fam: &F, ctx: &Ctx, due: &[u32]) -> Vec<Row> {
+    let sides = fam.sides(ctx);
+    due.par_iter()
+        .with_min_len(MIN_CHUNK)
+        .map(|&i| row_of(fam, ctx, &sides, i as usize))
+        .collect()
+}
+
+/// Real particle i's row: its pair terms gathered in index order, then finished.
+#[inline(always)]
+fn row_of<F: Family>(fam: &F, ctx: &Ctx, sides: &[F::Side], i: usize) -> Row {
+    let a = &sides[i];
+    let mut sum = F::Sum::default();
+    // the pair terms inlined into the loop: the sums stay in registers
+    ctx.nb.for_each_grad_pair(
+        i,
+        #[inline(always)]
+        |j, g| fam.pair(a, &sides[j], g, j, &mut sum),
+    );
+    let mut row = Row::default();
+    fam.finish(i, &sum, ctx, &mut row);
+    row
 }

@@ -14,6 +14,7 @@
 //! contract and the fused loop), `hydro/` (the hydro family and its pure
 //! pair functions).
 
+pub mod active;
 pub mod exchange;
 pub mod family;
 pub mod geometry;

@@ -7,6 +7,7 @@ mod script_support;
 
 mod ambient_bounds;
 mod bad_input;
+mod block_steps;
 mod bonds;
 mod cdat_corrupt;
 mod cdat_fixture;
