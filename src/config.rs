@@ -103,6 +103,9 @@ pub struct RunSpec {
     /// `debris_cloud TARGET` (§4.4): the reference of the debris-cloud
     /// measures written beside each restart dump; None = off.
     pub debris: Option<crate::physics::strength::debris::Reference>,
+    /// `time_steps = individual` (src/block.rs): the block-step leapfrog in
+    /// place of the RKF stepper; None = the manual's global step.
+    pub individual: Option<crate::block::Individual>,
 }
 
 /// The default `max_cou_mult` of a strength run (docs/strength.md).
@@ -143,6 +146,11 @@ pub fn check_supported(pr: &Problem) -> Result<(), ConfigError> {
     }
     if p.total_energy {
         total_energy_refusals(pr, &mut refuse);
+    }
+    if p.time_steps == "individual" {
+        individual_refusals(pr, &mut refuse);
+    } else if let Some(span) = set("time_step_levels") {
+        refuse(Some(span), "`time_step_levels` has no effect: it bounds the levels of `time_steps = individual`, and time_steps = global".into());
     }
     if !p.hydro.visc_switch && p.hydro.visc_switch_kind != "mm" {
         refuse(
@@ -349,6 +357,129 @@ fn debris_reference(
 /// frozen region's drive, the wall layers, the inflow and outflow buffer
 /// zones, particle division): each would have to keep etot = e + v²/2 by
 /// hand, and none does in this version.
+/// What `time_steps = individual` (src/block.rs) does not run: every
+/// option that keeps per-particle state across steps, changes the state
+/// between steps or needs the RKF stepper, each refused where the deck
+/// sets it (or at `time_steps`).
+fn individual_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, String)) {
+    let p = &pr.params;
+    let at = pr.spans.get("time_steps").cloned();
+    let set = |name: &str| pr.spans.get(name).cloned().or_else(|| at.clone());
+    let not = |what: &str| {
+        format!("`time_steps = individual` with {what}: not implemented in this version (the block-step leapfrog is for the gas engine: the hydro family with its defaults, Cartesian geometry, reflect and symmetry boundaries; docs/physics.md)")
+    };
+    if crate::parallel::size() > 1 {
+        refuse(
+            at.clone(),
+            not(&format!(
+                "{} MPI ranks (run it on one rank)",
+                crate::parallel::size()
+            )),
+        );
+    }
+    let h = &p.hydro;
+    let switches = [
+        ("continuity", h.continuity, "`continuity`"),
+        ("balsara", h.balsara, "`balsara`"),
+        (
+            "visc_shear_limiter",
+            h.visc_shear_limiter,
+            "`visc_shear_limiter`",
+        ),
+        ("x_sph", h.x_sph, "`x_sph`"),
+        ("visc_switch", h.visc_switch, "`visc_switch`"),
+        ("pstab", h.pstab, "`pstab`"),
+        ("p_offset", h.p_offset != 0.0, "`p_offset`"),
+        ("av_g1", h.av_g1 != 0.0, "`av_g1`"),
+        ("av_g2", h.av_g2 != 0.0, "`av_g2`"),
+        ("av_cond", h.av_cond != 0.0, "`av_cond`"),
+        (
+            "gradient_kind",
+            h.gradient_kind != "kernel",
+            "`gradient_kind` other than kernel",
+        ),
+        ("cylindrical", p.cylindrical, "`cylindrical`"),
+        ("total_energy", p.total_energy, "`total_energy`"),
+        (
+            "particle_division",
+            p.particle_division,
+            "`particle_division`",
+        ),
+        ("eos_test", p.eos_test, "`eos_test`"),
+        ("debug", p.debug, "`debug` (its traces are the RKF stages')"),
+        ("quiet_start", p.quiet_start, "`quiet_start`"),
+        (
+            "update_density",
+            !p.update_density,
+            "`update_density = false`",
+        ),
+        (
+            "strength_form",
+            p.strength_form != "bonds",
+            "`strength_form = tensor`",
+        ),
+    ];
+    for (name, on, what) in switches {
+        if on {
+            refuse(set(name), not(what));
+        }
+    }
+    if has_strength(pr) {
+        refuse(set("strength_model"), not("a strength model"));
+    }
+    if let Some(g) = pr
+        .spans
+        .get("gravity")
+        .cloned()
+        .or_else(|| pr.gravity.map(|_| at.clone()).flatten())
+    {
+        refuse(Some(g), not("`gravity`"));
+    }
+    // the RKF step control has no effect on the leapfrog
+    for name in ["error_control", "err_tol", "max_cou_mult"] {
+        if let Some(span) = pr.spans.get(name).cloned() {
+            refuse(Some(span), format!("`{name}` has no effect with `time_steps = individual`: it controls the RKF step of §2.4; the leapfrog steps are `courant` x each particle's limit (docs/physics.md)"));
+        }
+    }
+    for b in &pr.boundaries {
+        if b.kind != BoundaryKind::Reflect {
+            refuse(
+                Some(b.span.clone()),
+                not(&format!("a `{}` boundary", b.kind.name())),
+            );
+        }
+    }
+    for r in &pr.regions {
+        let rat = |param: &str| {
+            pr.spans
+                .get(&format!("region/{}/{param}", r.name))
+                .cloned()
+                .or_else(|| at.clone())
+        };
+        if r.params.frozen.is_some() {
+            refuse(
+                rat("frozen"),
+                not(&format!("the frozen region '{}'", r.name)),
+            );
+        }
+        if r.params.frozen_velocity.is_some() {
+            refuse(
+                rat("frozen_velocity"),
+                not(&format!("`frozen_velocity` (region '{}')", r.name)),
+            );
+        }
+        if r.params.h_max_mult.is_some() {
+            refuse(
+                rat("h_max_mult"),
+                not(&format!("`h_max_mult` (region '{}')", r.name)),
+            );
+        }
+    }
+    if let Some((name, span)) = &pr.debris {
+        refuse(Some(span.clone()), not(&format!("`debris_cloud {name}`")));
+    }
+}
+
 fn total_energy_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, String)) {
     let at = pr.spans.get("total_energy").cloned();
     let why = "it sets velocities or energies between steps outside the integrated total energy";
@@ -867,6 +998,10 @@ pub fn spec_from_problem(
         probes: probes(pr, p)?,
         division: division(pr, p)?,
         debris: debris_reference(pr, p)?,
+        individual: (q.time_steps == "individual").then(|| crate::block::Individual {
+            levels: q.time_step_levels as u32,
+            courant: q.courant,
+        }),
         quiet: if q.eos_test {
             None
         } else if q.quiet_start {

@@ -136,7 +136,11 @@ fn problem(
             who(spec, p, setter)
         ));
     }
-    if spec.stepper.error_control && st.stepper.dt < DT_OF_COURANT * dt_phys {
+    // (individual time steps have no RKF step: their steps are Courant's)
+    if spec.individual.is_none()
+        && spec.stepper.error_control
+        && st.stepper.dt < DT_OF_COURANT * dt_phys
+    {
         return Some(format!(
             "the error control cut the time step to {} s, below {DT_OF_COURANT:e} of the Courant step {} s set by {}",
             e(st.stepper.dt),

@@ -1,4 +1,5 @@
 //! sphc: smooth particle hydrodynamics for hypervelocity impact, a Rust port of SPHC.
+pub mod block;
 pub mod bonds;
 pub mod boundary;
 pub mod cdat;

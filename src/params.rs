@@ -53,6 +53,12 @@ pub const STRENGTH_FORMS: &[&str] = &["bonds", "tensor"];
 pub const JC_RATES: &[&str] = &["total", "plastic"];
 /// Kernel forms.
 pub const KERNELS: &[&str] = &["analytic", "table"];
+/// Time-step schemes: the manual's one step for all particles (§2.4), or
+/// individual power-of-two steps (sphc extension, src/block.rs).
+pub const TIME_STEP_KINDS: &[&str] = &["global", "individual"];
+/// The most levels of individual time steps: steps down to 2^-40 of the
+/// top step, far below any run's need, and ticks still fit in a u64.
+pub const MAX_TIME_STEP_LEVELS: i64 = 40;
 
 crate::param_table! {
     /// Global parameters (top level of a deck).
@@ -70,7 +76,9 @@ crate::param_table! {
     err_tol: f64 = 1e-4, Kind::Real, "", [POS, Some(Bound::Excl(1.0))], "§2.4", "Target relative error of one Runge-Kutta step.";
     error_control: bool = true, Kind::Bool, "", [None, None], "§2.4", "Step retries and error-driven step size; false = plain Courant steps.";
     max_cou_mult: f64 = 5.0, Kind::Real, "", [POS, None], "§2.4", "Cap of the step in units of the Courant step.";
-    courant: f64 = 0.5, Kind::Real, "", [POS, None], "§2.4", "Step in units of the Courant step when error_control = false (sphc default).";
+    courant: f64 = 0.5, Kind::Real, "", [POS, None], "§2.4", "Step in units of the Courant step when error_control = false, and each particle's step with time_steps = individual (sphc default).";
+    time_steps: String = "global", Kind::Choice(TIME_STEP_KINDS), "", [None, None], "§2.4", "global: every particle advances with the one Runge-Kutta-Fehlberg step of §2.4; individual: kick-drift-kick leapfrog with each particle's own step courant x min(h/(c + mu_max), sqrt(h/|a|)) rounded down to a power-of-two fraction of the top step, only the particles due computing their rates, with the Saitoh-Makino limiter and wake-up (sphc extension, gas only: docs/physics.md, \"Individual time steps\").";
+    time_step_levels: i64 = 20, Kind::Int, "", [Some(Bound::Incl(1.0)), Some(Bound::Incl(MAX_TIME_STEP_LEVELS as f64))], "§2.4", "time_steps = individual: the most levels below the top step (the smallest step is 2^-levels of it); the top step is never more than 2^levels times the smallest particle step.";
     h_inp: f64 = 0.0, Kind::Real, "", [NONNEG, None], "§1.2", "Smoothing length in units of the particle spacing; 0 = by dimension: 1 (1D), 1.25 (2D), 1.3 (3D), where the lattice sums of the kernel and of its gradient are exact to 0.1% (1D, 2D) and 0.7% (3D).";
     kernel: String = "analytic", Kind::Choice(KERNELS), "", [None, None], "§1.3", "Kernel evaluation: analytic cubic spline or a lookup table.";
     dx: f64 = 0.0, Kind::Real, "cm", [NONNEG, None], "§4", "Particle spacing at part_mult = 1; 0 = chosen so that the builds fill nparticles.";

@@ -388,6 +388,77 @@ fn next_time(max_time: f64, n: i64, done: i64) -> f64 {
     }
 }
 
+/// The next time a step must land on: a dump, max_time or a defrost time (§2.10).
+pub(crate) fn next_stop(spec: &RunSpec, st: &RunState) -> f64 {
+    next_time(spec.max_time, spec.restart_dumps, st.n_restart)
+        .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
+        .min(spec.max_time)
+        .min(next_defrost(spec, st.time))
+}
+
+/// What is due after a step that reached `st.time`.
+pub(crate) struct Outputs {
+    pub hist: bool,
+    pub restart: bool,
+    pub plot: bool,
+    pub finished: bool,
+}
+
+impl Outputs {
+    pub(crate) fn of(spec: &RunSpec, st: &RunState) -> Outputs {
+        let finished = st.time >= spec.max_time * (1.0 - 1e-12) || st.step >= spec.max_steps;
+        Outputs {
+            hist: st.time >= next_time(spec.max_time, spec.hist_dumps, st.n_hist) * (1.0 - 1e-12),
+            // a run that stops (max_time or max_steps) always leaves its final state in a dump
+            restart: (finished && spec.restart_dumps > 0)
+                || st.time
+                    >= next_time(spec.max_time, spec.restart_dumps, st.n_restart) * (1.0 - 1e-12),
+            plot: st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12),
+            finished,
+        }
+    }
+}
+
+/// The screen line, history entry, dumps and status that are due after a step.
+pub(crate) fn write_outputs(
+    spec: &RunSpec,
+    p: &mut Particles,
+    st: &mut RunState,
+    out: &mut Output,
+    due: &Outputs,
+    diag: &crate::physics::StageDiag,
+) -> Result<(), RunError> {
+    let show = due.restart || due.plot || due.finished || out.every_step();
+    if !(show || due.hist) {
+        out.end_step();
+        return Ok(());
+    }
+    let totals = Totals::of_run(spec, p);
+    if show {
+        out.screen_step(spec, p, st, &totals, diag);
+    }
+    if due.hist {
+        st.n_hist += 1;
+        out.history(spec, st, &totals, p)?;
+    }
+    if due.restart || due.plot {
+        strength_diagnostics(spec, p);
+    }
+    if due.restart {
+        st.n_restart += 1;
+        out.restart_dump(spec, p, st)?;
+    }
+    if due.plot {
+        st.n_plot += 1;
+        out.plot_dump(spec, p, st)?;
+    }
+    if due.restart || due.finished {
+        out.status(spec, st, &totals, false)?;
+    }
+    out.end_step();
+    Ok(())
+}
+
 /// Run from an initialised state to max_time or max_steps (which of the two
 /// is the [`crate::health::Ending`]). `out` writes the files and screen
 /// lines; the initial dump is written by the caller.
@@ -398,6 +469,9 @@ pub fn run(
     out: &mut Output,
     timers: &mut Timers,
 ) -> Result<crate::health::Ending, RunError> {
+    if let Some(ind) = &spec.individual {
+        return crate::block::run(spec, ind, p, st, out, timers);
+    }
     let cfg = &spec.physics;
     let mut y = p.s.clone();
     let mut y_tmp = Evolved::default();
@@ -413,11 +487,7 @@ pub fn run(
     let mut progress = crate::progress::Progress::new(spec.screen, spec.max_time, st.time, st.step);
     while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
         progress.tick(st.time, st.step);
-        // steps land on the dump times and on the defrost times (§2.10)
-        let t_next_dump = next_time(spec.max_time, spec.restart_dumps, st.n_restart)
-            .min(next_time(spec.max_time, spec.plot_dumps, st.n_plot))
-            .min(spec.max_time)
-            .min(next_defrost(spec, st.time));
+        let t_next_dump = next_stop(spec, st);
         let report = {
             let mut sys = rhs(cfg, p, &mut scratch, timers, debug);
             sys.timers.start(T::Step);
@@ -494,46 +564,9 @@ pub fn run(
         }
         crate::health::check_step(spec, p, st, report.dt, &k1.diag, out)?;
         out.count_step(p.len());
-
         timers.start(T::Io);
-        let hist_due =
-            st.time >= next_time(spec.max_time, spec.hist_dumps, st.n_hist) * (1.0 - 1e-12);
-        let finished = st.time >= spec.max_time * (1.0 - 1e-12) || st.step >= spec.max_steps;
-        // a run that stops (max_time or max_steps) always leaves its final state in a dump
-        let restart_due = (finished && spec.restart_dumps > 0)
-            || st.time
-                >= next_time(spec.max_time, spec.restart_dumps, st.n_restart) * (1.0 - 1e-12);
-        let plot_due =
-            st.time >= next_time(spec.max_time, spec.plot_dumps, st.n_plot) * (1.0 - 1e-12);
-        let show = restart_due || plot_due || finished || out.every_step();
-        if !(show || hist_due) {
-            out.end_step();
-            timers.stop();
-            continue;
-        }
-        let totals = Totals::of_run(spec, p);
-        if show {
-            out.screen_step(spec, p, st, &totals, &k1.diag);
-        }
-        if hist_due {
-            st.n_hist += 1;
-            out.history(spec, st, &totals, p)?;
-        }
-        if restart_due || plot_due {
-            strength_diagnostics(spec, p);
-        }
-        if restart_due {
-            st.n_restart += 1;
-            out.restart_dump(spec, p, st)?;
-        }
-        if plot_due {
-            st.n_plot += 1;
-            out.plot_dump(spec, p, st)?;
-        }
-        if restart_due || finished {
-            out.status(spec, st, &totals, false)?;
-        }
-        out.end_step();
+        let due = Outputs::of(spec, st);
+        write_outputs(spec, p, st, out, &due, &k1.diag)?;
         timers.stop();
     }
     Ok(crate::health::Ending::of(spec, st))
