@@ -149,8 +149,21 @@ pub fn check_supported(pr: &Problem) -> Result<(), ConfigError> {
     }
     if p.time_steps == "individual" {
         individual_refusals(pr, &mut refuse);
-    } else if let Some(span) = set("time_step_levels") {
-        refuse(Some(span), "`time_step_levels` has no effect: it bounds the levels of `time_steps = individual`, and time_steps = global".into());
+    } else {
+        // (by value: a restart's rs.par lists every global, so "set"
+        // cannot be told from "default")
+        let d = crate::params::Params::default();
+        for (name, differs) in [
+            ("time_step_levels", p.time_step_levels != d.time_step_levels),
+            (
+                "time_step_courant",
+                p.time_step_courant != d.time_step_courant,
+            ),
+        ] {
+            if differs {
+                refuse(set(name), format!("`{name}` has no effect: it is read by `time_steps = individual`, and time_steps = global"));
+            }
+        }
     }
     if !p.hydro.visc_switch && p.hydro.visc_switch_kind != "mm" {
         refuse(
@@ -436,9 +449,16 @@ fn individual_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, Strin
         refuse(Some(g), not("`gravity`"));
     }
     // the RKF step control has no effect on the leapfrog
-    for name in ["error_control", "err_tol", "max_cou_mult"] {
-        if let Some(span) = pr.spans.get(name).cloned() {
-            refuse(Some(span), format!("`{name}` has no effect with `time_steps = individual`: it controls the RKF step of §2.4; the leapfrog steps are `courant` x each particle's limit (docs/physics.md)"));
+    // (by value, as a restart's rs.par lists every global)
+    let d = crate::params::Params::default();
+    for (name, differs) in [
+        ("error_control", p.error_control != d.error_control),
+        ("err_tol", p.err_tol != d.err_tol),
+        ("max_cou_mult", p.max_cou_mult != d.max_cou_mult),
+        ("courant", p.courant != d.courant),
+    ] {
+        if differs {
+            refuse(set(name), format!("`{name}` has no effect with `time_steps = individual`: it controls the RKF step of §2.4; the leapfrog steps are `time_step_courant` x each particle's limit (docs/physics.md)"));
         }
     }
     for b in &pr.boundaries {
@@ -1000,7 +1020,7 @@ pub fn spec_from_problem(
         debris: debris_reference(pr, p)?,
         individual: (q.time_steps == "individual").then(|| crate::block::Individual {
             levels: q.time_step_levels as u32,
-            courant: q.courant,
+            courant: q.time_step_courant,
         }),
         quiet: if q.eos_test {
             None

@@ -2,3 +2,4 @@
 //! regression runs (`cargo run --release --bin regress`) compare with.
 pub mod hugoniot;
 pub mod riemann;
+pub mod sedov;

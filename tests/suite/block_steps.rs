@@ -14,7 +14,8 @@
 
 use crate::common;
 
-use common::runs::{edited_deck, inputs, TempDir};
+use common::riemann::Riemann;
+use common::runs::{edited_deck, inputs, run_deck, TempDir};
 use sphc::config::{spec_from_problem, RunSpec, ScreenMode};
 use sphc::particles::{Particles, Vec3};
 use sphc::physics::active::evaluate_due;
@@ -127,5 +128,338 @@ fn all_due_evaluation_is_the_global_one_1d_2d_3d() {
     all_due_is_the_global_evaluation(
         "sedov3d.inp",
         &[("do_shell 0.02 0.24", "do_shell 0.02 0.08")],
+    );
+}
+
+// ---- the shock tube against the exact Riemann solution ------------------
+
+/// shock.inp's RKF error control line, replaced by the option.
+const INDIVIDUAL: (&str, &str) = ("err_tol = 1.e-4", "time_steps = individual");
+/// The block steps' L1 error of density may exceed the global step's by
+/// this factor: the leapfrog at time_step_courant 0.1 is second order like
+/// RKF 2(3), and the shock's error is the smearing of the viscosity, which
+/// neither step changes much (measured: 1.0x; see docs/validation.md).
+const SOD_L1_FACTOR: f64 = 1.1;
+/// |Echeck| of the shock tube under block steps, %: the leapfrog
+/// conserves energy to its step error (measured 7e-5 %), not exactly.
+const SOD_ECHECK_PCT: f64 = 0.01;
+/// Total momentum against the walls' impulse (p_L − p_R) t before a wave
+/// reaches a wall (t ≤ 3e-7 s): exact to rounding with the global step;
+/// block steps kick a pair's two particles at different times, so it is
+/// kept only to the step error (measured 9e-5 relative).
+const SOD_MOMENTUM_REL: f64 = 1e-3;
+/// The perfect gas's R of the manual, erg/(g K), and the tube's 300 K.
+const GAS_R_T: f64 = 8.317e7 * 300.0;
+
+fn l1_rho(d: &sphc::dump::LoadedDump) -> f64 {
+    let r: Riemann = common::shock41::exact();
+    let t = common::runs::meta_time(d);
+    let p = &d.particles;
+    let xs: Vec<f64> = p.s.x.iter().map(|x| x.x).collect();
+    let vol: Vec<f64> = p.m.iter().zip(&p.rho).map(|(m, rho)| m / rho).collect();
+    common::l1_error(&xs, &p.rho, |x| r.at(0.0, t, x).rho, Some(&vol))
+}
+
+fn status_num(dir: &std::path::Path, key: &str) -> f64 {
+    let text = std::fs::read_to_string(dir.join("status_final.txt")).expect("status_final.txt");
+    text.lines()
+        .filter_map(|l| l.split_once(" = "))
+        .find(|(k, _)| k.trim() == key)
+        .and_then(|(_, v)| v.trim().trim_matches('"').parse().ok())
+        .unwrap_or_else(|| panic!("status_final.txt has no {key}"))
+}
+
+#[test]
+fn shock_tube_against_the_exact_solution() {
+    let ind = run_deck("shock.inp", &[INDIVIDUAL], "block-sod-i");
+    let glob = run_deck("shock.inp", &[], "block-sod-g");
+    let (di, dg) = (ind.dump(15), glob.dump(15));
+    assert_eq!(
+        common::runs::meta_time(&di),
+        1.5e-6,
+        "the last dump lands on max_time"
+    );
+    let (ei, eg) = (l1_rho(&di), l1_rho(&dg));
+    let ec = status_num(ind.dir.path(), "Echeck_percent");
+    eprintln!("shock tube L1(rho): individual {ei:.4e}, global {eg:.4e}; Echeck {ec:.3e} %");
+    assert!(
+        ei <= SOD_L1_FACTOR * eg,
+        "L1 {ei} against the global step's {eg}"
+    );
+    assert!(ec.abs() < SOD_ECHECK_PCT, "Echeck {ec} %");
+    // momentum: the walls' impulse (ρ_L − ρ_R) R T t per unit area
+    let (time, px) = (ind.column("time"), ind.column("px"));
+    let mut checked = 0;
+    for (&t, &p) in time.iter().zip(&px) {
+        if t > 0.0 && t <= 3e-7 {
+            let want = 3.0 * GAS_R_T * t;
+            assert!(
+                ((p - want) / want).abs() < SOD_MOMENTUM_REL,
+                "t {t}: px {p} against {want}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(
+        checked >= 10,
+        "{checked} history rows before the waves reach a wall"
+    );
+    // mass: every history row the setup's, bit for bit
+    let tm = ind.column("TM");
+    assert!(
+        tm.iter().all(|m| m.to_bits() == tm[0].to_bits()),
+        "TM {tm:?}"
+    );
+}
+
+// ---- a 3D Sedov blast ----------------------------------------------------
+
+/// ξ0 for γ = 5/3, from `sphc::exact::sedov` (tested there against
+/// Kamm & Timmes 2007).
+fn xi0() -> f64 {
+    sphc::exact::sedov::Sedov::new(5.0 / 3.0).xi0
+}
+const SEDOV_SPACING: f64 = 0.01;
+/// The blast radius (half-way down the shell-binned density front) against
+/// Sedov–Taylor: SPH smears the front over 2h (13–17 % of R here) and the
+/// hot start is 2 spacings wide; the global step's is +4.8 % at 5e-9 s
+/// (docs/validation.md), so the same 10 % as multi_dim.rs.
+const SEDOV_R_REL: f64 = 0.1;
+/// |Echeck| of the blast, %: the leapfrog's energy error at
+/// time_step_courant 0.1 (measured 0.12 % here, 0.14 % on the whole
+/// sedov3d.inp; the global RKF step's is 2e-3 %).
+const SEDOV_ECHECK_PCT: f64 = 0.5;
+
+#[test]
+fn sedov_blast_radius_and_energy() {
+    let run = run_deck(
+        "sedov3d.inp",
+        &[
+            ("err_tol = 1.e-4", "time_steps = individual"),
+            ("max_time = 1.e-8", "max_time = 5.e-9"),
+            ("restart_dumps = 2", "restart_dumps = 1"),
+            ("do_shell 0.02 0.24", "do_shell 0.02 0.16"),
+        ],
+        "block-sedov",
+    );
+    let q = &run.dump(0).particles;
+    let e_cold = q.s.e.iter().copied().fold(f64::INFINITY, f64::min);
+    let e_blast: f64 = 8.0
+        * (0..q.len())
+            .map(|i| q.m[i] * (q.s.e[i] - e_cold))
+            .sum::<f64>();
+    let d = run.dump(1);
+    let t = common::runs::meta_time(&d);
+    let r_st = xi0() * (e_blast * t * t).powf(0.2);
+    // shells one spacing thick; the front where the density falls half-way
+    // from its peak to ρ0 = 1, scanning in from outside
+    let p = &d.particles;
+    let nb = 16;
+    let mut sum = vec![(0.0f64, 0usize); nb];
+    for i in 0..p.len() {
+        let b = (p.s.x[i].norm() / SEDOV_SPACING) as usize;
+        if b < nb {
+            sum[b].0 += p.rho[i];
+            sum[b].1 += 1;
+        }
+    }
+    let (r, rho): (Vec<f64>, Vec<f64>) = sum
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.1 > 0)
+        .map(|(b, s)| ((b as f64 + 0.5) * SEDOV_SPACING, s.0 / s.1 as f64))
+        .unzip();
+    let (ipk, peak) = rho
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    let rs = common::shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, common::Side::Right)
+        .expect("a front");
+    let ec = status_num(run.dir.path(), "Echeck_percent");
+    eprintln!(
+        "sedov (individual): N {} E {e_blast:.4e} t {t:e} R {rs:.4} Sedov {r_st:.4} ({:+.2} %) peak {peak:.3} Echeck {ec:.3e} %",
+        p.len(),
+        100.0 * (rs / r_st - 1.0)
+    );
+    assert!(
+        ((rs - r_st) / r_st).abs() < SEDOV_R_REL,
+        "R {rs} against {r_st}"
+    );
+    assert!(ec.abs() < SEDOV_ECHECK_PCT, "Echeck {ec} %");
+    let tm = run.column("TM");
+    assert!(
+        tm.iter().all(|m| m.to_bits() == tm[0].to_bits()),
+        "TM {tm:?}"
+    );
+}
+
+// ---- a gas at rest stays at rest -----------------------------------------
+
+/// The largest speed a uniform gas at rest between reflecting walls may
+/// pick up, in units of its sound speed: the lattice's forces cancel to
+/// rounding (1e-16 of p/(ρh) per pair), far below this.
+const STATIC_SPEED: f64 = 1e-9;
+
+#[test]
+fn uniform_gas_at_rest_stays_at_rest() {
+    let text = "problem_title \"static\"\n dimension = 2\n nparticles = 400\n max_time = 2e-6\n\
+                restart_dumps = 1\n time_steps = individual\nboundary xmin reflect\nboundary xmax reflect\n\
+                boundary ymin reflect\nboundary ymax reflect\nset_region \"gas\"\n material pg\n eos pg\n\
+                gamma = 5/3\n mu = 1\n density = 1\n temp = 300\nend_region\nbegin_region \"gas\"\n\
+                do_block 1 1\n origin 0 0\n";
+    let dir = TempDir::new("block-static");
+    let pr = sphc::problem::load_str(text, "static.inp", Some(&inputs()))
+        .unwrap_or_else(|e| panic!("{e}"));
+    sphc::driver::run_problem(&pr, dir.path(), ScreenMode::Quiet, false)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let d = sphc::dump::read_dump(&dir.path().join("s.01")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(common::runs::meta_time(&d), 2e-6);
+    let p = &d.particles;
+    // (the sound speed is not a dump column: the perfect gas's √(γ p/ρ))
+    let c = (0..p.len())
+        .map(|i| (5.0 / 3.0 * p.p[i] / p.rho[i]).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    let vmax = p.s.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    eprintln!("static box: |v|max/c = {:.3e}", vmax / c);
+    assert!(vmax < STATIC_SPEED * c, "|v| {vmax} against c {c}");
+}
+
+// ---- exactness -------------------------------------------------------------
+
+fn sphc_cmd(dir: &std::path::Path, args: &[&str], threads: &str) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sphc"))
+        .args(args)
+        .arg(dir)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .expect("sphc runs");
+    assert!(
+        o.status.success(),
+        "sphc {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn restart_from_a_middle_dump_continues_bit_for_bit() {
+    let decks = TempDir::new("block-restart-deck");
+    let deck = decks.path().join("shock_i.inp");
+    std::fs::write(&deck, edited_deck("shock.inp", &[INDIVIDUAL])).expect("deck");
+    let deck = deck.to_str().expect("utf-8 path");
+    let full = TempDir::new("block-restart-full");
+    sphc_cmd(full.path(), &["-q", "i", deck], "1");
+    for k in [0, 7, 14] {
+        let d = TempDir::new(&format!("block-restart-k{k}"));
+        common::runs::stage_restart(full.path(), d.path(), k);
+        sphc_cmd(d.path(), &["-q", "r", "i", deck], "2");
+        let mut names = common::runs::dump_files(k..=15, &["", ".par"]);
+        names.extend(common::runs::END_FILES.iter().map(|s| s.to_string()));
+        common::runs::assert_same_files(
+            full.path(),
+            d.path(),
+            &names,
+            &format!("after a restart from s.{k:02}"),
+        );
+    }
+}
+
+/// Every file of a run of `deck` (with edits) in a pool of `threads`.
+fn run_in_pool(deck: &str, edits: &[(&str, &str)], threads: usize, tag: &str) -> TempDir {
+    let text = edited_deck(deck, edits);
+    let dir = TempDir::new(&format!("{tag}-{threads}"));
+    let pr =
+        sphc::problem::load_str(&text, deck, Some(&inputs())).unwrap_or_else(|e| panic!("{e}"));
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool")
+        .install(|| sphc::driver::run_problem(&pr, dir.path(), ScreenMode::Quiet, false))
+        .unwrap_or_else(|e| panic!("{deck}: {e}"));
+    dir
+}
+
+fn files(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("run folder")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn one_and_two_threads_write_the_same_bytes() {
+    for (deck, tag) in [("shock.inp", "block-thr-1d"), ("sod2d.inp", "block-thr-2d")] {
+        let a = run_in_pool(deck, &[INDIVIDUAL], 1, tag);
+        let b = run_in_pool(deck, &[INDIVIDUAL], 2, tag);
+        let names = files(a.path());
+        assert_eq!(names, files(b.path()), "{deck}: file sets");
+        assert!(names.iter().any(|n| n == "s.03"), "{deck}: {names:?}");
+        common::runs::assert_same_files(
+            a.path(),
+            b.path(),
+            &names,
+            &format!("{deck}: 1 against 2 threads"),
+        );
+    }
+}
+
+#[test]
+fn time_steps_global_written_out_changes_no_byte() {
+    let plain = run_in_pool("shock.inp", &[], 1, "block-off-plain");
+    let said = run_in_pool(
+        "shock.inp",
+        &[(
+            "err_tol = 1.e-4",
+            "err_tol = 1.e-4\n    time_steps = global",
+        )],
+        1,
+        "block-off-said",
+    );
+    let names = files(plain.path());
+    assert_eq!(names, files(said.path()));
+    common::runs::assert_same_files(
+        plain.path(),
+        said.path(),
+        &names,
+        "with time_steps = global",
+    );
+}
+
+#[test]
+fn unsupported_combinations_are_refused_at_their_line() {
+    let refusal = |text: &str| {
+        let pr = sphc::problem::load_str(text, "t.inp", None).unwrap_or_else(|e| panic!("{e}"));
+        sphc::config::check_supported(&pr)
+            .err()
+            .map(|e| e.to_string())
+    };
+    let region = "set_region gas\n material pg\n eos pg\n gamma = 5/3\n mu = 1\n density = 1\nend_region\nbegin_region gas\n do_block 1\nend_region\n";
+    for (stmt, word) in [
+        ("continuity = true", "continuity"),
+        ("visc_switch = true", "visc_switch"),
+        ("x_sph = true", "x_sph"),
+        ("err_tol = 1e-3", "no effect"),
+        ("courant = 0.3", "no effect"),
+        ("boundary xmin soft_reflect", "soft_reflect"),
+    ] {
+        let m = refusal(&format!(
+            "dx = 0.1\ntime_steps = individual\n{stmt}\n{region}"
+        ))
+        .unwrap_or_else(|| panic!("{stmt} accepted"));
+        assert!(m.starts_with("t.inp:3:"), "{stmt}: {m}");
+        assert!(m.contains(word), "{stmt}: {m}");
+    }
+    for stmt in ["time_step_levels = 5", "time_step_courant = 0.2"] {
+        let m = refusal(&format!("dx = 0.1\n{stmt}\n{region}"))
+            .unwrap_or_else(|| panic!("{stmt} accepted"));
+        assert!(
+            m.starts_with("t.inp:2:") && m.contains("no effect"),
+            "{stmt}: {m}"
+        );
+    }
+    assert_eq!(
+        refusal(&format!("dx = 0.1\ntime_steps = individual\n{region}")),
+        None
     );
 }
