@@ -345,18 +345,18 @@ impl Tree {
     /// `id`: one tree walk for the whole leaf collects the leaves within
     /// reach of its box, then each particle scans those. Appends each list,
     /// sorted, to `flat` and its (i, length) to `heads`.
-    fn leaf_lists<'a>(
+    fn leaf_lists<'a, Q: Query>(
         &'a self,
         id: u32,
         near: &mut Vec<&'a Node>,
-        query: &std::ops::Range<usize>,
+        query: &Q,
         support: f64,
         heads: &mut Vec<(u32, u32)>,
         flat: &mut Vec<u32>,
     ) {
         let leaf = &self.nodes[id as usize];
         let members = &self.perm[leaf.start as usize..leaf.end as usize];
-        if !members.iter().any(|&i| query.contains(&(i as usize))) {
+        if !members.iter().any(|&i| query.has(i as usize)) {
             return;
         }
         let half = 0.5 * support;
@@ -370,7 +370,7 @@ impl Tree {
         );
         for s in leaf.start as usize..leaf.end as usize {
             let i = self.perm[s];
-            if !query.contains(&(i as usize)) {
+            if !query.has(i as usize) {
                 continue;
             }
             let [x, y, z, hi] = self.packed[s];
@@ -856,6 +856,55 @@ pub fn neighbour_lists_of(
     debug_assert!(query.end <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
     debug_assert_eq!(h.len(), tree.len());
+    lists_with(tree, &query, query.start, query.len(), support)
+}
+
+/// The particles a list build queries: a range (the reals, an MPI rank's
+/// share) or a [`Mask`].
+pub trait Query: Sync {
+    fn has(&self, i: usize) -> bool;
+}
+
+impl Query for std::ops::Range<usize> {
+    #[inline(always)]
+    fn has(&self, i: usize) -> bool {
+        self.contains(&i)
+    }
+}
+
+/// The particles whose flag is set (individual time steps: the due ones).
+pub struct Mask<'a>(pub &'a [bool]);
+
+impl Query for Mask<'_> {
+    #[inline(always)]
+    fn has(&self, i: usize) -> bool {
+        i < self.0.len() && self.0[i]
+    }
+}
+
+/// The lists of the particles i < mask.len() with mask[i] set, each the one
+/// [`neighbour_lists`] gives it; the other particles' lists are empty.
+pub fn neighbour_lists_masked(
+    tree: &Tree,
+    pos: &[Vec3],
+    h: &[f64],
+    mask: &[bool],
+    support: f64,
+) -> NeighbourList {
+    debug_assert!(mask.len() <= pos.len());
+    debug_assert_eq!(pos.len(), tree.len());
+    debug_assert_eq!(h.len(), tree.len());
+    lists_with(tree, &Mask(mask), 0, mask.len(), support)
+}
+
+/// The lists of the particles `query` holds among `first..first + n`.
+fn lists_with<Q: Query>(
+    tree: &Tree,
+    query: &Q,
+    first: usize,
+    n: usize,
+    support: f64,
+) -> NeighbourList {
     let groups: Vec<TaskLists> = tree
         .leaves
         .par_chunks(LEAVES_PER_TASK)
@@ -864,7 +913,7 @@ pub fn neighbour_lists_of(
             let mut flat = Vec::new();
             let mut near = Vec::new();
             for &id in ids {
-                tree.leaf_lists(id, &mut near, &query, support, &mut heads, &mut flat);
+                tree.leaf_lists(id, &mut near, query, support, &mut heads, &mut flat);
             }
             // the growth slack goes before the next blocks are built
             flat.shrink_to_fit();
@@ -875,21 +924,19 @@ pub fn neighbour_lists_of(
         groups.iter().all(|(_, f)| f.len() <= u32::MAX as usize),
         "more neighbour entries in one block than a u32 can index"
     );
-    let mut at = vec![(0u32, 0u32, 0u32); query.len()];
-    let mut blocks = Vec::with_capacity(groups.len());
+    let mut at = vec![(0u32, 0u32, 0u32); n];
+    // (an empty block first, so the lists of unqueried particles are empty)
+    let mut blocks = Vec::with_capacity(groups.len() + 1);
+    blocks.push(Vec::new());
     for (b, (heads, flat)) in groups.into_iter().enumerate() {
         let mut off = 0u32;
         for (i, c) in heads {
-            at[i as usize - query.start] = (b as u32, off, c);
+            at[i as usize - first] = (b as u32 + 1, off, c);
             off += c;
         }
         blocks.push(flat);
     }
-    NeighbourList {
-        blocks,
-        at,
-        first: query.start,
-    }
+    NeighbourList { blocks, at, first }
 }
 
 /// O(N²) reference with the same rule, for tests.
@@ -932,6 +979,26 @@ mod tests {
             stack.extend((nd.first_child..nd.first_child + nd.n_child).rev());
         }
         out
+    }
+
+    #[test]
+    fn masked_lists_are_the_full_lists_of_the_masked_particles() {
+        let mut u = uniform(7);
+        let n = 3000;
+        let pos: Vec<Vec3> = (0..n).map(|_| Vec3::new(u(), u(), u())).collect();
+        let h: Vec<f64> = (0..n).map(|_| 0.03 + 0.04 * u()).collect();
+        let tree = Tree::build(&pos, &h, 3);
+        let full = neighbour_lists(&tree, &pos, &h, n, 2.4);
+        let mask: Vec<bool> = (0..n).map(|i| i % 7 == 3 || i % 11 == 0).collect();
+        let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.4);
+        for i in 0..n {
+            if mask[i] {
+                assert!(!full.of(i).is_empty(), "particle {i} has neighbours");
+                assert_eq!(part.of(i), full.of(i), "particle {i}");
+            } else {
+                assert!(part.of(i).is_empty(), "particle {i} was not queried");
+            }
+        }
     }
 
     /// A deterministic uniform generator on [0, 1) (an LCG) for the tests.

@@ -60,7 +60,16 @@ pub fn evaluate_due(
     timers: &mut Timers,
 ) -> Result<Due, PhysicsError> {
     debug_assert!(!cfg.continuity && !cfg.geometry.is_cylindrical() && cfg.xsph.is_none());
-    neighbours(cfg, s, scratch, timers);
+    if due.len() == s.len() {
+        neighbours(cfg, s, scratch, timers);
+    } else {
+        let mut mask = vec![false; s.len()];
+        for &i in due {
+            mask[i as usize] = true;
+        }
+        let dim = cfg.dim();
+        super::neighbours::build_due(&cfg.boundaries, &cfg.kernel, dim, s, &mask, scratch, timers);
+    }
     timers.start(T::Density);
     let mut rho = rho_pred.to_vec();
     {
