@@ -293,7 +293,7 @@ fn top_step(
                 let old = level[i];
                 let mut k = if want >= old {
                     want
-                } else if tick % (ticks >> (old - 1)) == 0 {
+                } else if tick.is_multiple_of(ticks >> (old - 1)) {
                     old - 1
                 } else {
                     old

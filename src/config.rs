@@ -444,7 +444,7 @@ fn individual_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, Strin
         .spans
         .get("gravity")
         .cloned()
-        .or_else(|| pr.gravity.map(|_| at.clone()).flatten())
+        .or_else(|| pr.gravity.and_then(|_| at.clone()))
     {
         refuse(Some(g), not("`gravity`"));
     }
@@ -1018,7 +1018,7 @@ pub fn spec_from_problem(
         probes: probes(pr, p)?,
         division: division(pr, p)?,
         debris: debris_reference(pr, p)?,
-        individual: (q.time_steps == "individual").then(|| crate::block::Individual {
+        individual: (q.time_steps == "individual").then_some(crate::block::Individual {
             levels: q.time_step_levels as u32,
             courant: q.time_step_courant,
         }),

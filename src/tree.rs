@@ -991,8 +991,8 @@ mod tests {
         let full = neighbour_lists(&tree, &pos, &h, n, 2.4);
         let mask: Vec<bool> = (0..n).map(|i| i % 7 == 3 || i % 11 == 0).collect();
         let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.4);
-        for i in 0..n {
-            if mask[i] {
+        for (i, &due) in mask.iter().enumerate() {
+            if due {
                 assert!(!full.of(i).is_empty(), "particle {i} has neighbours");
                 assert_eq!(part.of(i), full.of(i), "particle {i}");
             } else {
