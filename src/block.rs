@@ -381,6 +381,8 @@ pub fn run(
         st.step += 1;
         st.last_error = top.error;
         st.last_cou_mult = ind.courant;
+        // the screen's DT and the history's dt: the top step just taken
+        st.stepper.dt = top.dt;
         let happened = crate::events::after_step(
             spec,
             p,
