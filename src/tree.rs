@@ -1129,10 +1129,10 @@ mod tests {
         let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.4);
         for (i, &due) in mask.iter().enumerate() {
             if due {
-                assert!(!full.of(i).is_empty(), "particle {i} has neighbours");
-                assert_eq!(part.of(i), full.of(i), "particle {i}");
+                assert!(full.count(i) > 0, "particle {i} has neighbours");
+                assert_eq!(part.list(i), full.list(i), "particle {i}");
             } else {
-                assert!(part.of(i).is_empty(), "particle {i} was not queried");
+                assert_eq!(part.count(i), 0, "particle {i} was not queried");
             }
         }
     }
