@@ -315,6 +315,16 @@ fn run_problem_in_pool(
         println!("{summary}");
     }
     let mut spec = spec_from_problem(pr, &p, dir, screen)?;
+    if debug && spec.individual.is_some() {
+        // `debug = true` in the deck is refused with its line (config.rs)
+        let at = pr
+            .spans
+            .get("time_steps")
+            .map_or_else(|| "the deck".to_string(), |s| s.to_string());
+        return Err(DriverError::Module(format!(
+            "{at}: `sphc d` with `time_steps = individual`: not implemented in this version (the debug traces are those of the RKF stages; docs/physics.md, \"Individual time steps\"); run it with `sphc i`"
+        )));
+    }
     spec.debug |= debug;
     sim::initialise(&spec, &mut p, &mut timers)?;
     crate::config::settle_ambient(&mut spec.physics.boundaries, &p, pr.params.h_factor());
