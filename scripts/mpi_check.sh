@@ -91,11 +91,17 @@ deck taylorz taylor_rz.inp 's|dx = 0.381/8|dx = 0.381/4|' 's/max_time = 1.0e-4/m
     's/restart_dumps = 10/restart_dumps = 2/'
 deck iad sod2d.inp 's/max_time = 1.5e-6/max_time = 1.e-7/' \
     's/    smooth_vars = 1/    smooth_vars = 1\n    gradient_kind = iad\n    x_sph/'
+# the bond pass's shares: fracture (spall, 1D: the scab breaks off before
+# 4e-6 s, 11 fragments) and the bond ensemble in RZ (taylor_rz with
+# yield_ensemble and the quiet-start decay, whose strains are gathered)
+deck spall spall.inp 's/restart_dumps = 8/restart_dumps = 4/'
+deck taylore taylor_rz.inp 's|dx = 0.381/8|dx = 0.381/4|' 's/max_time = 1.0e-4/max_time = 4.0e-6/' \
+    's/restart_dumps = 10/restart_dumps = 2/' 's/    quiet_decay = false/    yield_ensemble = true/'
 
-for d in sod2d sedov3d rotrod opts1 opts2 flyer flyert rodt taylorz iad; do
+for d in sod2d sedov3d rotrod opts1 opts2 flyer flyert rodt taylorz iad spall taylore; do
     "$SERIAL" -q i "$work/$d.inp" "$work/$d-serial" >/dev/null 2>&1 || fail "$d: the serial run exited $?"
     ranks="1 2 4"
-    case $d in opts* | flyert | rodt | iad) ranks="2 4" ;; esac
+    case $d in opts* | flyert | rodt | iad | spall | taylore) ranks="2 4" ;; esac
     for n in $ranks; do
         mpi "$n" i "$work/$d.inp" "$work/$d-n$n" >/dev/null 2>"$work/$d-n$n.err" || fail "$d on $n ranks exited $?"
         # the ranks really were one run of n (not n serial copies)

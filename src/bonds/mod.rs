@@ -387,6 +387,14 @@ impl BondStore {
         }
     }
 
+    /// The first bond id whose lower end is i or above (`len()` past the
+    /// last particle): the bonds owned by particles a..b, each by its lower
+    /// end, are `owned_from(a)..owned_from(b)` (the canonical order is
+    /// sorted by the lower end).
+    pub fn owned_from(&self, i: usize) -> usize {
+        self.ends.partition_point(|e| (e[0] as usize) < i)
+    }
+
     /// The ordinary bond (image 0) between i and j, if any.
     pub fn find(&self, i: usize, j: usize) -> Option<usize> {
         let l = self.of(i);

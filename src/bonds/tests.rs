@@ -69,6 +69,16 @@ fn owned_ranges_are_the_bonds_of_the_lower_end() {
         covered.extend(r);
     }
     assert_eq!(covered, (0..s.len()).collect::<Vec<_>>());
+    // a range of particles owns the union of their ranges (a rank's bonds)
+    for a in 0..=6 {
+        for b in a..=6 {
+            let union: Vec<usize> = (a..b).flat_map(|i| s.owned(i)).collect();
+            let range: Vec<usize> = (s.owned_from(a)..s.owned_from(b)).collect();
+            assert_eq!(range, union, "particles {a}..{b}");
+        }
+    }
+    assert_eq!(s.owned_from(0), 0);
+    assert_eq!(s.owned_from(6), s.len());
 }
 
 #[test]

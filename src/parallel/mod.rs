@@ -168,6 +168,36 @@ impl Split {
         }
     }
 
+    /// The whole range 0..n on this rank alone, whatever the rank count:
+    /// its gather is the identity and calls no other rank (a pass that
+    /// every rank repeats over the whole store, e.g. the dump diagnostics).
+    pub fn whole(n: usize) -> Split {
+        Split {
+            bounds: vec![0, n],
+            rank: 0,
+        }
+    }
+
+    /// The split of another index range that follows this one: rank r's
+    /// bounds `f(b_r)..f(b_{r+1})` (`f` non-decreasing; e.g. the bonds whose
+    /// lower end is in rank r's particles, consecutive in the bonds'
+    /// canonical order).
+    pub fn map_bounds(&self, f: impl Fn(usize) -> usize) -> Split {
+        let bounds: Vec<usize> = self.bounds.iter().map(|&b| f(b)).collect();
+        debug_assert!(bounds.windows(2).all(|w| w[0] <= w[1]));
+        Split {
+            bounds,
+            rank: self.rank,
+        }
+    }
+
+    /// A split with the given bounds seen from rank `rank` (tests of the
+    /// shares: its gather would need that many ranks).
+    #[cfg(test)]
+    pub(crate) fn with_bounds(bounds: Vec<usize>, rank: usize) -> Split {
+        Split { bounds, rank }
+    }
+
     /// The number of particles shared.
     pub fn n(&self) -> usize {
         self.bounds.last().copied().unwrap_or(0)

@@ -103,6 +103,54 @@ impl Exchange for Row {
     }
 }
 
+// A bond's stress point (the strength family's pass 2), every field named.
+impl Exchange for super::strength::BondOut {
+    const WORDS: usize = 8;
+    fn pack(&self, out: &mut Vec<u64>) {
+        let super::strength::BondOut {
+            force: super::strength::pair::PairForce { f, q },
+            tau,
+            e,
+            state: super::strength::PairState { eps_p, eps_bar },
+            rate_term,
+            broken,
+        } = *self;
+        for x in [f, q, tau, e, eps_p, eps_bar, rate_term] {
+            out.push(x.to_bits());
+        }
+        out.push(broken as u64);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        let f = |k: usize| f64::from_bits(w[k]);
+        super::strength::BondOut {
+            force: super::strength::pair::PairForce { f: f(0), q: f(1) },
+            tau: f(2),
+            e: f(3),
+            state: super::strength::PairState {
+                eps_p: f(4),
+                eps_bar: f(5),
+            },
+            rate_term: f(6),
+            broken: w[7] != 0,
+        }
+    }
+}
+
+// A particle's yield of the bond ensemble (`yield_ensemble`).
+impl Exchange for super::strength::ensemble::Yielding {
+    const WORDS: usize = 2;
+    fn pack(&self, out: &mut Vec<u64>) {
+        let super::strength::ensemble::Yielding { f, dbar } = *self;
+        out.extend([f.to_bits(), dbar.to_bits()]);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        super::strength::ensemble::Yielding {
+            f: f64::from_bits(w[0]),
+            dbar: f64::from_bits(w[1]),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,5 +276,47 @@ mod tests {
         let back = StageDiag::unpack(&w);
         assert_eq!(back, d);
         assert_eq!(back.dt_fl.to_bits(), (-0.0f64).to_bits());
+    }
+
+    /// A bond's stress point and a particle's yield cross as they left:
+    /// NaN, −0 and infinities, and both values of the broken flag.
+    #[test]
+    fn bond_outputs_and_yields_cross_bit_for_bit() {
+        use super::super::strength::{ensemble::Yielding, pair::PairForce, BondOut, PairState};
+        for broken in [false, true] {
+            let o = BondOut {
+                force: PairForce {
+                    f: -0.0,
+                    q: f64::NAN,
+                },
+                tau: -2.5e9,
+                e: f64::MIN_POSITIVE,
+                state: PairState {
+                    eps_p: 1e-300,
+                    eps_bar: f64::INFINITY,
+                },
+                rate_term: 0.125,
+                broken,
+            };
+            let mut w = Vec::new();
+            o.pack(&mut w);
+            assert_eq!(w.len(), BondOut::WORDS);
+            let back = BondOut::unpack(&w);
+            let mut w2 = Vec::new();
+            back.pack(&mut w2);
+            assert_eq!(w, w2);
+            assert_eq!(back.broken, broken);
+            assert_eq!(back.force.f.to_bits(), (-0.0f64).to_bits());
+        }
+        let y = Yielding {
+            f: 0.75,
+            dbar: -0.0,
+        };
+        let mut w = Vec::new();
+        y.pack(&mut w);
+        assert_eq!(w.len(), Yielding::WORDS);
+        let back = Yielding::unpack(&w);
+        assert_eq!(back, y);
+        assert_eq!(back.dbar.to_bits(), (-0.0f64).to_bits());
     }
 }

@@ -386,23 +386,25 @@ pub fn evaluate(
                 phase: &d.phase,
                 flaw: c.flaw,
             };
+            // each rank the particles of its rows and the bonds they own
+            // (docs/mpi.md); the strength rows join the rank's pair rows
+            let share = strength::Share::of(&rows.split, b);
             let (extra, trial) = match &c.hoop {
                 Some(hs) => {
-                    let out = f.evaluate_rz(&view, &d.cs, b, &cfg.kernel, hs);
+                    let out = f.evaluate_rz(&view, &d.cs, b, &cfg.kernel, hs, &share);
                     hoop = out.hoop;
                     (out.rows, out.bonds)
                 }
-                None => f.evaluate(&view, &d.cs, b, &cfg.kernel),
+                None => f.evaluate(&view, &d.cs, b, &cfg.kernel, &share),
             };
-            // every rank computes every bond (docs/mpi.md); its rows join
-            // the rank's share of the pair rows
-            for (row, x) in rows.rows.iter_mut().zip(&extra[rows.split.mine()]) {
+            debug_assert_eq!(extra.len(), rows.rows.len());
+            for (row, x) in rows.rows.iter_mut().zip(&extra) {
                 row.dv += x.dv;
                 row.de += x.de;
                 row.dt = row.dt.min(x.dt);
             }
             if f.quiet_decay && !c.r0.is_empty() {
-                strain = extra.iter().map(|x| x.eps).collect();
+                strain = rows.split.gather(extra.iter().map(|x| x.eps).collect());
             }
             trial
         }

@@ -57,6 +57,7 @@ use super::{BondOut, FlawKind, Strength, View};
 use crate::bonds::BondStore;
 use crate::fields::MIN_CHUNK;
 use crate::kernel::{Kernel, KernelChoice};
+use crate::parallel::Split;
 
 /// The components of a particle's deviator that its in-plane bonds do not
 /// carry.
@@ -226,10 +227,12 @@ impl Strength {
         radial_return(vm, y / wy, work * (d / ws) + hoop_work)
     }
 
-    /// Items 2–5 of the module header on the elastic trials of a bond pass:
-    /// every particle's yield, then every bond's stress, force, work and
-    /// state scaled by f_ij. `hoop` per particle in RZ (S_θθ trial, v_r/R̃).
-    /// Returns the particles' yields.
+    /// Items 2–5 of the module header on the elastic trials of a bond pass
+    /// (every bond's, on every rank): every particle's yield (each rank its
+    /// `share`, then gathered), then every bond's stress, force, work and
+    /// state scaled by f_ij (on every rank: a few products per bond, less
+    /// than a second gather of the bonds would cost). `hoop` per particle
+    /// in RZ (S_θθ trial, v_r/R̃). Returns every particle's yield.
     pub(super) fn ensemble_return(
         &self,
         v: &View,
@@ -237,12 +240,15 @@ impl Strength {
         outs: &mut [BondOut],
         kernel: &KernelChoice,
         hoop: Option<&[(f64, f64)]>,
+        share: &Split,
     ) -> Vec<Yielding> {
-        let yields: Vec<Yielding> = (0..v.x.len())
+        let mine: Vec<Yielding> = share
+            .mine()
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|i| self.particle_yield(i, v, bonds, outs, kernel, hoop.map(|h| h[i])))
             .collect();
+        let yields = share.gather(mine);
         outs.par_iter_mut()
             .with_min_len(MIN_CHUNK)
             .enumerate()

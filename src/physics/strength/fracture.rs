@@ -396,6 +396,7 @@ pub fn table(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::strength::Share;
 
     /// A 1D elastic family of one region with fracture on, for two
     /// particles 1 mm apart (h = Δx).
@@ -462,7 +463,7 @@ mod tests {
     ) -> (f64, bool) {
         let kernel = crate::kernel::KernelChoice::analytic(1).unwrap();
         let view = at_rest(x, &[]);
-        let (rows, trial) = f.evaluate(&view, &[5.35e5; 2], bonds, &kernel);
+        let (rows, trial) = f.evaluate(&view, &[5.35e5; 2], bonds, &kernel, &Share::whole(bonds));
         let t = trial.expect("fracture makes a trial");
         (rows[0].dv.x, t.fracture.unwrap().broken[0])
     }
@@ -496,7 +497,7 @@ mod tests {
         let (a, br) = pull(&f, &bonds, &x_far);
         assert!(br && a > 0.0);
         let view = at_rest(&x_far, &[]);
-        let (_, trial) = f.evaluate(&view, &[5.35e5; 2], &bonds, &kernel);
+        let (_, trial) = f.evaluate(&view, &[5.35e5; 2], &bonds, &kernel, &Share::whole(&bonds));
         assert!(bonds.commit(&trial.unwrap()), "the break changes the state");
         assert!(bonds.state().fracture.as_ref().unwrap().broken[0]);
         // back into compression and at rest length: broken, no force
@@ -527,7 +528,7 @@ mod tests {
         let x = vec![Vec3::zeros(), Vec3::new(DX * (1.0 + 1.5 * EM), 0.0, 0.0)];
         let broken_with = |f: &super::super::Strength, flaw: &[f64]| {
             let view = at_rest(&x, flaw);
-            let (_, t) = f.evaluate(&view, &[5.35e5; 2], &bonds, &kernel);
+            let (_, t) = f.evaluate(&view, &[5.35e5; 2], &bonds, &kernel, &Share::whole(&bonds));
             t.unwrap().fracture.unwrap().broken[0]
         };
         f.flaws = vec![Some(Weibull::from_args(FlawKind::Strain, &[]))];

@@ -68,6 +68,15 @@
 //!
 //! Nothing is scattered, so the result is the same for any thread count.
 //!
+//! # Ranks (docs/mpi.md)
+//! An MPI run shares the three passes ([`Share`]): passes 1 and 3 (and the
+//! ensemble's yields) by the neighbour lists' share of the particles, so
+//! the rows join the rank's pair rows; pass 2 by the owner of each bond's
+//! lower end (the canonical order is sorted by it, so a rank's bonds are
+//! consecutive ids). θ, the yields and every bond's output are gathered in
+//! index order, bit for bit, so every rank holds the serial arrays and
+//! builds the same trial.
+//!
 //! # Where strength acts
 //! A bond carries stress when its region pair has a law: within a region
 //! the region's `strength_model` (else the global one), between two regions
@@ -102,6 +111,7 @@ use crate::bonds::{BondGroups, BondStore, BondTrial, BondsError};
 use crate::eos::Phase;
 use crate::fields::MIN_CHUNK;
 use crate::kernel::{Kernel, KernelChoice};
+use crate::parallel::Split;
 use crate::particles::Vec3;
 
 pub use fracture::{FlawKind, Weibull};
@@ -146,6 +156,31 @@ pub struct Strength {
     /// The bonds of a particle yield together (`yield_ensemble`,
     /// `ensemble.rs`) instead of each pair on its own (§3.8).
     pub ensemble: bool,
+}
+
+/// How one strength evaluation is shared among the ranks (module header):
+/// the per-particle passes by `particles`, the stress points by `bonds`,
+/// the bonds whose lower end is in the rank's particles.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Share {
+    pub particles: Split,
+    pub bonds: Split,
+}
+
+impl Share {
+    /// The share that follows the particles' `particles` (the rows' split).
+    pub fn of(particles: &Split, bonds: &BondStore) -> Share {
+        Share {
+            particles: particles.clone(),
+            bonds: particles.map_bounds(|b| bonds.owned_from(b)),
+        }
+    }
+
+    /// Every particle and bond on this rank, no gather (the dump
+    /// diagnostics, which every rank computes whole; tests).
+    pub fn whole(bonds: &BondStore) -> Share {
+        Share::of(&Split::whole(bonds.n()), bonds)
+    }
 }
 
 /// The particle state a strength pass reads (reals only).
@@ -416,12 +451,20 @@ impl Strength {
         }
     }
 
-    /// Pass 1: the dilatation θ_i of every particle from its bonds.
-    fn dilatation(&self, v: &View, bonds: &BondStore, kernel: &KernelChoice) -> Vec<f64> {
+    /// Pass 1: the dilatation θ_i of every particle from its bonds (each
+    /// rank its `share`, then gathered).
+    fn dilatation(
+        &self,
+        v: &View,
+        bonds: &BondStore,
+        kernel: &KernelChoice,
+        share: &Split,
+    ) -> Vec<f64> {
         let r0 = &bonds.state().r0;
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let d = self.dim as f64;
-        (0..v.x.len())
+        let mine = share
+            .mine()
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|i| {
@@ -446,24 +489,25 @@ impl Strength {
                     0.0
                 }
             })
-            .collect()
+            .collect();
+        share.gather(mine)
     }
 
-    /// Pass 2: every bond's stress point from the committed state.
+    /// Pass 2: the stress points of the bonds `ids` from the committed state.
     fn bond_pass(
         &self,
         v: &View,
         bonds: &BondStore,
         theta: &[f64],
         kernel: &KernelChoice,
+        ids: std::ops::Range<usize>,
     ) -> Vec<BondOut> {
         let st = bonds.state();
         let plast = st.plasticity.as_ref();
         let stiff = st.vsp.as_ref().map(|g| &g.stiff[..]);
         let broken = st.fracture.as_ref().map(|g| &g.broken[..]);
         let melt = Phase::Melting.code();
-        (0..bonds.len())
-            .into_par_iter()
+        ids.into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|b| {
                 let (lo, hi) = bonds.ends(b);
@@ -542,6 +586,20 @@ impl Strength {
             .collect()
     }
 
+    /// Every bond's stress point: each rank its share's, then gathered by
+    /// bond id.
+    fn shared_bond_pass(
+        &self,
+        v: &View,
+        bonds: &BondStore,
+        theta: &[f64],
+        kernel: &KernelChoice,
+        share: &Share,
+    ) -> Vec<BondOut> {
+        let mine = self.bond_pass(v, bonds, theta, kernel, share.bonds.mine());
+        share.bonds.gather(mine)
+    }
+
     /// Pass 2 of a Cartesian run: the bond pass, and with `yield_ensemble`
     /// the particle-level return on its elastic trials.
     fn stress_points(
@@ -550,10 +608,11 @@ impl Strength {
         bonds: &BondStore,
         theta: &[f64],
         kernel: &KernelChoice,
+        share: &Share,
     ) -> Vec<BondOut> {
-        let mut outs = self.bond_pass(v, bonds, theta, kernel);
+        let mut outs = self.shared_bond_pass(v, bonds, theta, kernel, share);
         if self.ensemble && self.plastic {
-            self.ensemble_return(v, bonds, &mut outs, kernel, None);
+            self.ensemble_return(v, bonds, &mut outs, kernel, None, &share.particles);
         }
         outs
     }
@@ -578,19 +637,23 @@ impl Strength {
         })
     }
 
-    /// The strength terms of every particle and the bonds' trial state
-    /// (None when no bond state can change: elastic laws only).
+    /// The strength terms of the particles of `share.particles.mine()`
+    /// and the bonds' trial state, whole on every rank (None when no bond
+    /// state can change: elastic laws only).
     pub fn evaluate(
         &self,
         v: &View,
         cs: &[f64],
         bonds: &BondStore,
         kernel: &KernelChoice,
+        share: &Share,
     ) -> (Vec<StrengthRow>, Option<BondTrial>) {
-        let theta = self.dilatation(v, bonds, kernel);
-        let outs = self.stress_points(v, bonds, &theta, kernel);
+        let theta = self.dilatation(v, bonds, kernel, &share.particles);
+        let outs = self.stress_points(v, bonds, &theta, kernel, share);
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
-        let rows = (0..v.x.len())
+        let rows = share
+            .particles
+            .mine()
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|i| {
@@ -631,8 +694,10 @@ impl Strength {
 
     /// The dump diagnostics of the committed state.
     pub fn diagnostics(&self, v: &View, bonds: &BondStore, kernel: &KernelChoice) -> Diagnostics {
-        let theta = self.dilatation(v, bonds, kernel);
-        let outs = self.stress_points(v, bonds, &theta, kernel);
+        // every rank computes them whole (once per dump): no gather
+        let share = Share::whole(bonds);
+        let theta = self.dilatation(v, bonds, kernel, &share.particles);
+        let outs = self.stress_points(v, bonds, &theta, kernel, &share);
         let plast = bonds.state().plasticity.as_ref();
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
         let n = v.x.len();

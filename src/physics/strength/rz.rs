@@ -58,7 +58,7 @@
 
 use rayon::prelude::*;
 
-use super::{BondOut, Strength, StrengthRow, View};
+use super::{BondOut, Share, Strength, StrengthRow, View};
 use crate::bonds::{BondStore, BondTrial, BondsError};
 use crate::eos::Phase;
 use crate::fields::MIN_CHUNK;
@@ -83,12 +83,14 @@ pub struct HoopState<'a> {
 /// What one RZ strength evaluation gives.
 #[derive(Debug, Clone)]
 pub struct RzEvaluation {
+    /// The rows of the rank's particles (`Share::particles`).
     pub rows: Vec<StrengthRow>,
     /// The bonds' trial state (None: elastic laws only, no fracture).
     pub bonds: Option<BondTrial>,
-    /// The trial plastic hoop strain of every particle (None: no law yields).
+    /// The trial plastic hoop strain of every particle, gathered (None: no
+    /// law yields).
     pub hoop: Option<Vec<f64>>,
-    /// S_θθ of every particle, dyn/cm².
+    /// S_θθ of the rank's particles, dyn/cm².
     pub s_hoop: Vec<f64>,
 }
 
@@ -277,7 +279,10 @@ impl Strength {
     }
 
     /// The strength terms of a cylindrical run (module header): `v` carries
-    /// the ring masses; the rows, the bonds' and the rings' trial states.
+    /// the ring masses; the rows of the rank's particles, the bonds' and the
+    /// rings' trial states (shared as `Strength::evaluate`; the planar
+    /// masses, radii and the ensemble's hoop trials, a few operations per
+    /// particle, on every rank).
     pub fn evaluate_rz(
         &self,
         v: &View,
@@ -285,18 +290,19 @@ impl Strength {
         bonds: &BondStore,
         kernel: &KernelChoice,
         hoop: &HoopState,
+        share: &Share,
     ) -> RzEvaluation {
         let mu = planar_masses(v.m, v.x, v.h);
         let pv = self.planar(v, &mu);
         let rt: Vec<f64> = (0..v.x.len())
             .map(|i| axis_radius(v.x[i].x, v.h[i]))
             .collect();
-        let mut theta = self.dilatation(&pv, bonds, kernel);
+        let mut theta = self.dilatation(&pv, bonds, kernel, &share.particles);
         let theta2 = theta.clone();
         for (i, th) in theta.iter_mut().enumerate() {
             *th += HOOP_THETA_SHARE * (rt[i] / hoop.r0[i]).ln();
         }
-        let mut outs = self.bond_pass(&pv, bonds, &theta, kernel);
+        let mut outs = self.shared_bond_pass(&pv, bonds, &theta, kernel, share);
         let factors = (self.ensemble && self.plastic).then(|| {
             // the rings' elastic hoop trials and hoop rates, then the return
             let trials: Vec<(f64, f64)> = (0..v.x.len())
@@ -312,11 +318,20 @@ impl Strength {
                     (x, v.v[i].x / rt[i])
                 })
                 .collect();
-            let y = self.ensemble_return(&pv, bonds, &mut outs, kernel, Some(&trials));
+            let y = self.ensemble_return(
+                &pv,
+                bonds,
+                &mut outs,
+                kernel,
+                Some(&trials),
+                &share.particles,
+            );
             (y, trials)
         });
         let broken = bonds.state().fracture.as_ref().map(|g| &g.broken[..]);
-        let per: Vec<(StrengthRow, f64, f64)> = (0..v.x.len())
+        let per: Vec<(StrengthRow, f64, f64)> = share
+            .particles
+            .mine()
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .map(|i| {
@@ -352,7 +367,9 @@ impl Strength {
         RzEvaluation {
             rows: per.iter().map(|p| p.0).collect(),
             bonds: trial,
-            hoop: self.plastic.then(|| per.iter().map(|p| p.2).collect()),
+            hoop: self
+                .plastic
+                .then(|| share.particles.gather(per.iter().map(|p| p.2).collect())),
             s_hoop: per.iter().map(|p| p.1).collect(),
         }
     }
@@ -495,7 +512,15 @@ mod tests {
             r0: &r0,
             eps_p: &ep,
         };
-        let ev = f.evaluate_rz(&view(&x, &v, &rho), &vec![5.3e5; n], &bonds, &kernel, &hoop);
+        let share = Share::whole(&bonds);
+        let ev = f.evaluate_rz(
+            &view(&x, &v, &rho),
+            &vec![5.3e5; n],
+            &bonds,
+            &kernel,
+            &hoop,
+            &share,
+        );
         Deformed { ev, m, rho, x, v }
     }
 
@@ -568,5 +593,91 @@ mod tests {
             pz.abs() < SUM_ROUNDOFF * fz,
             "net axial force {pz:e} of {fz:e}"
         );
+    }
+
+    /// The ranks' shares of a bond pass (`Share::of` of a split of the
+    /// particles into 1–4 uneven parts): each part's bonds are consecutive
+    /// ids whose lower end is one of its particles, the parts cover every
+    /// bond in order, and their stress points put together in rank order
+    /// (what the gather of an MPI run assembles) are bit for bit those of
+    /// one pass over every bond.
+    #[test]
+    fn the_ranks_bond_shares_make_the_whole_pass() {
+        let f = family();
+        let (x0, m) = lattice();
+        let n = x0.len();
+        let kernel = KernelChoice::analytic(2).unwrap();
+        let leak = |v: Vec<f64>| -> &'static [f64] { Box::leak(v.into_boxed_slice()) };
+        let x: &'static [Vec3] = Box::leak(
+            x0.iter()
+                .map(|p| Vec3::new(1.002 * p.x, 0.999 * p.y + 1e-3 * p.x * p.x, 0.0))
+                .collect::<Vec<_>>()
+                .into_boxed_slice(),
+        );
+        let v: &'static [Vec3] = Box::leak(
+            x0.iter()
+                .map(|p| Vec3::new(1e3 * p.y, -2e3 * p.x, 0.0))
+                .collect::<Vec<_>>()
+                .into_boxed_slice(),
+        );
+        let region: &'static [u32] = Box::leak(vec![0u32; n].into_boxed_slice());
+        let phase: &'static [i32] = Box::leak(vec![0i32; n].into_boxed_slice());
+        let at = |x: &'static [Vec3], v: &'static [Vec3]| View {
+            x,
+            v,
+            h: leak(vec![1.25 * DX; n]),
+            m: leak(m.clone()),
+            region,
+            rho: leak(vec![RHO; n]),
+            t: leak(vec![300.0; n]),
+            phase,
+            flaw: &[],
+        };
+        let x_setup: &'static [Vec3] = Box::leak(x0.clone().into_boxed_slice());
+        let bonds = f
+            .build_bonds_rz(&at(x_setup, leak_zero(n)), &kernel)
+            .unwrap();
+        let view = at(x, v);
+        let theta: Vec<f64> = (0..n).map(|i| 1e-4 * (i % 7) as f64).collect();
+        let whole = f.bond_pass(&view, &bonds, &theta, &kernel, 0..bonds.len());
+        let bits = |o: &[BondOut]| -> Vec<u64> {
+            let mut w = Vec::new();
+            o.iter()
+                .for_each(|b| crate::parallel::Exchange::pack(b, &mut w));
+            w
+        };
+        for parts in 1..=4 {
+            let bounds = crate::parallel::balanced_bounds(n, parts, |i| 3 * (i % 5 == 0) as usize);
+            let mut joined = Vec::new();
+            let mut next = 0;
+            for r in 0..parts {
+                let share = Share::of(
+                    &crate::parallel::Split::with_bounds(bounds.clone(), r),
+                    &bonds,
+                );
+                let ids = share.bonds.mine();
+                assert_eq!(
+                    ids.start,
+                    next,
+                    "{parts} parts: rank {r} starts where {} ended",
+                    r.max(1) - 1
+                );
+                next = ids.end;
+                for b in ids.clone() {
+                    let lo = bonds.ends(b).0 as usize;
+                    assert!(
+                        share.particles.mine().contains(&lo),
+                        "bond {b}'s lower end {lo}"
+                    );
+                }
+                joined.extend(f.bond_pass(&view, &bonds, &theta, &kernel, ids));
+            }
+            assert_eq!(next, bonds.len(), "{parts} parts cover the bonds");
+            assert_eq!(bits(&joined), bits(&whole), "{parts} parts");
+        }
+    }
+
+    fn leak_zero(n: usize) -> &'static [Vec3] {
+        Box::leak(vec![Vec3::zeros(); n].into_boxed_slice())
     }
 }
