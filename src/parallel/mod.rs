@@ -102,6 +102,16 @@ impl Exchange for i32 {
     }
 }
 
+impl Exchange for bool {
+    const WORDS: usize = 1;
+    fn pack(&self, out: &mut Vec<u64>) {
+        out.push(*self as u64);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        w[0] != 0
+    }
+}
+
 impl Exchange for usize {
     const WORDS: usize = 1;
     fn pack(&self, out: &mut Vec<u64>) {

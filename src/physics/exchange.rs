@@ -103,35 +103,17 @@ impl Exchange for Row {
     }
 }
 
-// A bond's stress point (the strength family's pass 2), every field named.
-impl Exchange for super::strength::BondOut {
-    const WORDS: usize = 8;
+// A bond's plastic state (the trial the strength family's pass 2 gives).
+impl Exchange for super::strength::PairState {
+    const WORDS: usize = 2;
     fn pack(&self, out: &mut Vec<u64>) {
-        let super::strength::BondOut {
-            force: super::strength::pair::PairForce { f, q },
-            tau,
-            e,
-            state: super::strength::PairState { eps_p, eps_bar },
-            rate_term,
-            broken,
-        } = *self;
-        for x in [f, q, tau, e, eps_p, eps_bar, rate_term] {
-            out.push(x.to_bits());
-        }
-        out.push(broken as u64);
+        let super::strength::PairState { eps_p, eps_bar } = *self;
+        out.extend([eps_p.to_bits(), eps_bar.to_bits()]);
     }
     fn unpack(w: &[u64]) -> Self {
-        let f = |k: usize| f64::from_bits(w[k]);
-        super::strength::BondOut {
-            force: super::strength::pair::PairForce { f: f(0), q: f(1) },
-            tau: f(2),
-            e: f(3),
-            state: super::strength::PairState {
-                eps_p: f(4),
-                eps_bar: f(5),
-            },
-            rate_term: f(6),
-            broken: w[7] != 0,
+        super::strength::PairState {
+            eps_p: f64::from_bits(w[0]),
+            eps_bar: f64::from_bits(w[1]),
         }
     }
 }
@@ -278,45 +260,33 @@ mod tests {
         assert_eq!(back.dt_fl.to_bits(), (-0.0f64).to_bits());
     }
 
-    /// A bond's stress point and a particle's yield cross as they left:
-    /// NaN, −0 and infinities, and both values of the broken flag.
+    /// A bond's plastic state, a broken flag and a particle's yield cross
+    /// as they left: NaN, −0 and infinities, both values of the flag.
     #[test]
-    fn bond_outputs_and_yields_cross_bit_for_bit() {
-        use super::super::strength::{ensemble::Yielding, pair::PairForce, BondOut, PairState};
-        for broken in [false, true] {
-            let o = BondOut {
-                force: PairForce {
-                    f: -0.0,
-                    q: f64::NAN,
-                },
-                tau: -2.5e9,
-                e: f64::MIN_POSITIVE,
-                state: PairState {
-                    eps_p: 1e-300,
-                    eps_bar: f64::INFINITY,
-                },
-                rate_term: 0.125,
-                broken,
-            };
+    fn bond_states_and_yields_cross_bit_for_bit() {
+        use super::super::strength::{ensemble::Yielding, PairState};
+        let st = PairState {
+            eps_p: -0.0,
+            eps_bar: f64::NAN,
+        };
+        let mut w = Vec::new();
+        st.pack(&mut w);
+        assert_eq!(w.len(), PairState::WORDS);
+        let back = PairState::unpack(&w);
+        assert_eq!(back.eps_p.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(back.eps_bar.to_bits(), f64::NAN.to_bits());
+        for b in [false, true] {
             let mut w = Vec::new();
-            o.pack(&mut w);
-            assert_eq!(w.len(), BondOut::WORDS);
-            let back = BondOut::unpack(&w);
-            let mut w2 = Vec::new();
-            back.pack(&mut w2);
-            assert_eq!(w, w2);
-            assert_eq!(back.broken, broken);
-            assert_eq!(back.force.f.to_bits(), (-0.0f64).to_bits());
+            b.pack(&mut w);
+            assert_eq!((w.len(), bool::unpack(&w)), (bool::WORDS, b));
         }
         let y = Yielding {
             f: 0.75,
-            dbar: -0.0,
+            dbar: f64::INFINITY,
         };
         let mut w = Vec::new();
         y.pack(&mut w);
         assert_eq!(w.len(), Yielding::WORDS);
-        let back = Yielding::unpack(&w);
-        assert_eq!(back, y);
-        assert_eq!(back.dbar.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(Yielding::unpack(&w), y);
     }
 }

@@ -228,11 +228,11 @@ impl Strength {
     }
 
     /// Items 2–5 of the module header on the elastic trials of a bond pass
-    /// (every bond's, on every rank): every particle's yield (each rank its
-    /// `share`, then gathered), then every bond's stress, force, work and
-    /// state scaled by f_ij (on every rank: a few products per bond, less
-    /// than a second gather of the bonds would cost). `hoop` per particle
-    /// in RZ (S_θθ trial, v_r/R̃). Returns every particle's yield.
+    /// (those of the rank's owned and halo bonds, `Share`; the others are
+    /// defaults, τ = 0, left alone): the yield of each particle of `share`
+    /// (whose bonds are all among them), gathered, then every bond's
+    /// stress, force, work and state scaled by f_ij. `hoop` per particle in
+    /// RZ (S_θθ trial, v_r/R̃). Returns every particle's yield.
     pub(super) fn ensemble_return(
         &self,
         v: &View,

@@ -73,9 +73,13 @@
 //! ensemble's yields) by the neighbour lists' share of the particles, so
 //! the rows join the rank's pair rows; pass 2 by the owner of each bond's
 //! lower end (the canonical order is sorted by it, so a rank's bonds are
-//! consecutive ids). θ, the yields and every bond's output are gathered in
-//! index order, bit for bit, so every rank holds the serial arrays and
-//! builds the same trial.
+//! consecutive ids), and the halo bonds — from a lower rank's particle to
+//! one of the rank's — by both ranks (the same closure, the same bits:
+//! the rows need their forces; a bond's output is 8 words, more than its
+//! recomputation costs where ranks meet). θ, the yields and the owned
+//! bonds' trial state (`eps_p`, `yield_state`, `broken`, the groups that
+//! are on) are gathered in index order, bit for bit, so every rank builds
+//! the serial trial.
 //!
 //! # Where strength acts
 //! A bond carries stress when its region pair has a law: within a region
@@ -159,20 +163,34 @@ pub struct Strength {
 }
 
 /// How one strength evaluation is shared among the ranks (module header):
-/// the per-particle passes by `particles`, the stress points by `bonds`,
-/// the bonds whose lower end is in the rank's particles.
+/// the per-particle passes by `particles`; the stress points by `bonds`,
+/// the bonds whose lower end is one of the rank's particles (its owned
+/// bonds, whose trial state it gives the others), and the rank's `halo`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Share {
     pub particles: Split,
     pub bonds: Split,
+    /// The ids of the bonds from a particle of a lower rank to one of this
+    /// rank's, increasing: evaluated here too, by the same closure as by
+    /// their owner, since this rank's rows need their forces.
+    pub halo: Vec<usize>,
 }
 
 impl Share {
     /// The share that follows the particles' `particles` (the rows' split).
     pub fn of(particles: &Split, bonds: &BondStore) -> Share {
+        let mine = particles.mine();
+        let mut halo: Vec<usize> = mine
+            .clone()
+            .flat_map(|i| bonds.of(i).iter())
+            .filter(|l| (l.other as usize) < mine.start)
+            .map(|l| l.bond as usize)
+            .collect();
+        halo.sort_unstable();
         Share {
             particles: particles.clone(),
             bonds: particles.map_bounds(|b| bonds.owned_from(b)),
+            halo,
         }
     }
 
@@ -502,92 +520,104 @@ impl Strength {
         kernel: &KernelChoice,
         ids: std::ops::Range<usize>,
     ) -> Vec<BondOut> {
+        ids.into_par_iter()
+            .with_min_len(MIN_CHUNK)
+            .map(|b| self.stress_point(v, bonds, theta, kernel, b))
+            .collect()
+    }
+
+    /// The stress point of bond `b` from the committed state.
+    fn stress_point(
+        &self,
+        v: &View,
+        bonds: &BondStore,
+        theta: &[f64],
+        kernel: &KernelChoice,
+        b: usize,
+    ) -> BondOut {
         let st = bonds.state();
         let plast = st.plasticity.as_ref();
         let stiff = st.vsp.as_ref().map(|g| &g.stiff[..]);
         let broken = st.fracture.as_ref().map(|g| &g.broken[..]);
         let melt = Phase::Melting.code();
-        ids.into_par_iter()
-            .with_min_len(MIN_CHUNK)
-            .map(|b| {
-                let (lo, hi) = bonds.ends(b);
-                let (i, j) = (lo as usize, hi as usize);
-                let state = plast
-                    .map(|p| PairState {
-                        eps_p: p.eps_p[b],
-                        eps_bar: p.yield_state[b],
-                    })
-                    .unwrap_or_default();
-                let Some(law) = self.law(v.region[i], v.region[j]) else {
-                    return BondOut {
-                        state,
-                        ..Default::default()
-                    };
-                };
-                let (xj, vj) = self.image(bonds.image(b), v.x[j], v.v[j]);
-                let dx = v.x[i] - xj;
-                let r = dx.norm();
-                let n = dx / r;
-                let vij = v.v[i] - vj;
-                let strain = PairStrain {
-                    s: (r / st.r0[b]).ln(),
-                    theta: 0.5 * (theta[i] + theta[j]),
-                    rate: (n.dot(&vij) / r).abs(),
-                    t: 0.5 * (v.t[i] + v.t[j]),
-                };
-                let e = strain.s - self.cal.beta * strain.theta;
-                let was_broken = broken.is_some_and(|f| f[b]);
-                if was_broken || v.phase[i] >= melt || v.phase[j] >= melt {
-                    // a broken bond (§3.11) or a fluid end: no deviatoric force
-                    return BondOut {
-                        e,
-                        state,
-                        broken: was_broken,
-                        ..Default::default()
-                    };
-                }
-                let c = stiff.map_or(1.0, |c| c[b]);
-                let scaled;
-                let f = self.pair_flaw(v, i, j, FlawKind::Strength);
-                let law = if f == 1.0 {
-                    law
-                } else {
-                    scaled = PairLaw {
-                        flow: fracture::scale_strength(&law.flow, f),
-                        ..*law
-                    };
-                    &scaled
-                };
-                let out = if self.ensemble {
-                    pair::pair_elastic(&self.cal, law, c, state, &strain)
-                } else {
-                    pair::pair_stress(&self.cal, law, c, state, &strain)
-                };
-                let breaks = self.fractures(v.region[i], v.region[j])
-                    && fracture::bond_breaks(
-                        r,
-                        st.r0[b],
-                        law.flow.em * self.pair_flaw(v, i, j, FlawKind::Strain),
-                    );
-                let dw = kernel.dw(st.r0[b], 0.5 * (v.h[i] + v.h[j]));
-                BondOut {
-                    force: pair::pair_force(out.tau, v.rho[i], v.rho[j], dw, &n, &vij),
-                    tau: out.tau,
-                    e,
-                    state: out.state,
-                    rate_term: if law.flow.model.yields() {
-                        law.flow.rate_factor(strain.rate) - 1.0
-                    } else {
-                        0.0
-                    },
-                    broken: breaks,
-                }
+        let (lo, hi) = bonds.ends(b);
+        let (i, j) = (lo as usize, hi as usize);
+        let state = plast
+            .map(|p| PairState {
+                eps_p: p.eps_p[b],
+                eps_bar: p.yield_state[b],
             })
-            .collect()
+            .unwrap_or_default();
+        let Some(law) = self.law(v.region[i], v.region[j]) else {
+            return BondOut {
+                state,
+                ..Default::default()
+            };
+        };
+        let (xj, vj) = self.image(bonds.image(b), v.x[j], v.v[j]);
+        let dx = v.x[i] - xj;
+        let r = dx.norm();
+        let n = dx / r;
+        let vij = v.v[i] - vj;
+        let strain = PairStrain {
+            s: (r / st.r0[b]).ln(),
+            theta: 0.5 * (theta[i] + theta[j]),
+            rate: (n.dot(&vij) / r).abs(),
+            t: 0.5 * (v.t[i] + v.t[j]),
+        };
+        let e = strain.s - self.cal.beta * strain.theta;
+        let was_broken = broken.is_some_and(|f| f[b]);
+        if was_broken || v.phase[i] >= melt || v.phase[j] >= melt {
+            // a broken bond (§3.11) or a fluid end: no deviatoric force
+            return BondOut {
+                e,
+                state,
+                broken: was_broken,
+                ..Default::default()
+            };
+        }
+        let c = stiff.map_or(1.0, |c| c[b]);
+        let scaled;
+        let f = self.pair_flaw(v, i, j, FlawKind::Strength);
+        let law = if f == 1.0 {
+            law
+        } else {
+            scaled = PairLaw {
+                flow: fracture::scale_strength(&law.flow, f),
+                ..*law
+            };
+            &scaled
+        };
+        let out = if self.ensemble {
+            pair::pair_elastic(&self.cal, law, c, state, &strain)
+        } else {
+            pair::pair_stress(&self.cal, law, c, state, &strain)
+        };
+        let breaks = self.fractures(v.region[i], v.region[j])
+            && fracture::bond_breaks(
+                r,
+                st.r0[b],
+                law.flow.em * self.pair_flaw(v, i, j, FlawKind::Strain),
+            );
+        let dw = kernel.dw(st.r0[b], 0.5 * (v.h[i] + v.h[j]));
+        BondOut {
+            force: pair::pair_force(out.tau, v.rho[i], v.rho[j], dw, &n, &vij),
+            tau: out.tau,
+            e,
+            state: out.state,
+            rate_term: if law.flow.model.yields() {
+                law.flow.rate_factor(strain.rate) - 1.0
+            } else {
+                0.0
+            },
+            broken: breaks,
+        }
     }
 
-    /// Every bond's stress point: each rank its share's, then gathered by
-    /// bond id.
+    /// The stress points this rank's rows need, by bond id (the others
+    /// default): those of the bonds it owns and of its halo bonds
+    /// ([`Share`]; both ranks of a halo bond evaluate it, with the same
+    /// bits).
     fn shared_bond_pass(
         &self,
         v: &View,
@@ -596,8 +626,22 @@ impl Strength {
         kernel: &KernelChoice,
         share: &Share,
     ) -> Vec<BondOut> {
-        let mine = self.bond_pass(v, bonds, theta, kernel, share.bonds.mine());
-        share.bonds.gather(mine)
+        let owned = share.bonds.mine();
+        if owned.len() == bonds.len() {
+            return self.bond_pass(v, bonds, theta, kernel, owned);
+        }
+        let mut outs = vec![BondOut::default(); bonds.len()];
+        outs[owned.clone()].copy_from_slice(&self.bond_pass(v, bonds, theta, kernel, owned));
+        let halo: Vec<BondOut> = share
+            .halo
+            .par_iter()
+            .with_min_len(MIN_CHUNK)
+            .map(|&b| self.stress_point(v, bonds, theta, kernel, b))
+            .collect();
+        for (&b, o) in share.halo.iter().zip(halo) {
+            outs[b] = o;
+        }
+        outs
     }
 
     /// Pass 2 of a Cartesian run: the bond pass, and with `yield_ensemble`
@@ -619,19 +663,21 @@ impl Strength {
 
     /// The bonds' trial state from one bond pass (None when no bond state
     /// can change: elastic laws without fracture); Cartesian and RZ alike.
-    pub(super) fn bond_trial(&self, bonds: &BondStore, outs: &[BondOut]) -> Option<BondTrial> {
+    /// Each rank's owned bonds, gathered by bond id: the whole trial on
+    /// every rank.
+    fn bond_trial(&self, bonds: &BondStore, outs: &[BondOut], share: &Share) -> Option<BondTrial> {
         (self.plastic || self.fracture_on()).then(|| {
             let mut t = bonds.trial();
+            let mine = &outs[share.bonds.mine()];
             if let Some(p) = t.plasticity.as_mut() {
-                for (b, o) in outs.iter().enumerate() {
-                    p.eps_p[b] = o.state.eps_p;
-                    p.yield_state[b] = o.state.eps_bar;
+                let states = share.bonds.gather(mine.iter().map(|o| o.state).collect());
+                for (b, st) in states.iter().enumerate() {
+                    p.eps_p[b] = st.eps_p;
+                    p.yield_state[b] = st.eps_bar;
                 }
             }
             if let Some(f) = t.fracture.as_mut() {
-                for (b, o) in outs.iter().enumerate() {
-                    f.broken[b] = o.broken;
-                }
+                f.broken = share.bonds.gather(mine.iter().map(|o| o.broken).collect());
             }
             t
         })
@@ -688,7 +734,7 @@ impl Strength {
                 }
             })
             .collect();
-        let trial = self.bond_trial(bonds, &outs);
+        let trial = self.bond_trial(bonds, &outs, share);
         (rows, trial)
     }
 

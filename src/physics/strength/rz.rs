@@ -363,7 +363,7 @@ impl Strength {
                 (row, x, ep)
             })
             .collect();
-        let trial = self.bond_trial(bonds, &outs);
+        let trial = self.bond_trial(bonds, &outs, share);
         RzEvaluation {
             rows: per.iter().map(|p| p.0).collect(),
             bonds: trial,
@@ -596,11 +596,12 @@ mod tests {
     }
 
     /// The ranks' shares of a bond pass (`Share::of` of a split of the
-    /// particles into 1–4 uneven parts): each part's bonds are consecutive
-    /// ids whose lower end is one of its particles, the parts cover every
-    /// bond in order, and their stress points put together in rank order
-    /// (what the gather of an MPI run assembles) are bit for bit those of
-    /// one pass over every bond.
+    /// particles into 1–4 uneven parts): each part's owned bonds are
+    /// consecutive ids whose lower end is one of its particles, the parts
+    /// cover every bond in order, its owned and halo bonds are exactly the
+    /// bonds touching its particles, and their stress points (put together
+    /// in rank order: what the gather of an MPI run assembles) are bit for
+    /// bit those of one pass over every bond.
     #[test]
     fn the_ranks_bond_shares_make_the_whole_pass() {
         let f = family();
@@ -640,11 +641,24 @@ mod tests {
         let view = at(x, v);
         let theta: Vec<f64> = (0..n).map(|i| 1e-4 * (i % 7) as f64).collect();
         let whole = f.bond_pass(&view, &bonds, &theta, &kernel, 0..bonds.len());
+        // every field's bits (−0 and NaN payloads compared too)
         let bits = |o: &[BondOut]| -> Vec<u64> {
-            let mut w = Vec::new();
             o.iter()
-                .for_each(|b| crate::parallel::Exchange::pack(b, &mut w));
-            w
+                .flat_map(|b| {
+                    [
+                        b.force.f,
+                        b.force.q,
+                        b.tau,
+                        b.e,
+                        b.state.eps_p,
+                        b.state.eps_bar,
+                        b.rate_term,
+                    ]
+                    .map(f64::to_bits)
+                    .into_iter()
+                    .chain([b.broken as u64])
+                })
+                .collect()
         };
         for parts in 1..=4 {
             let bounds = crate::parallel::balanced_bounds(n, parts, |i| 3 * (i % 5 == 0) as usize);
@@ -669,6 +683,22 @@ mod tests {
                         share.particles.mine().contains(&lo),
                         "bond {b}'s lower end {lo}"
                     );
+                }
+                // owned and halo: exactly the bonds touching the part's
+                // particles, each evaluated as in the whole pass
+                let mut held: Vec<usize> = ids.clone().chain(share.halo.iter().copied()).collect();
+                held.sort_unstable();
+                let touching: Vec<usize> = (0..bonds.len())
+                    .filter(|&b| {
+                        let (lo, hi) = bonds.ends(b);
+                        let p = share.particles.mine();
+                        p.contains(&(lo as usize)) || p.contains(&(hi as usize))
+                    })
+                    .collect();
+                assert_eq!(held, touching, "{parts} parts, rank {r}");
+                for &b in &share.halo {
+                    let o = f.stress_point(&view, &bonds, &theta, &kernel, b);
+                    assert_eq!(bits(&[o]), bits(&whole[b..b + 1]), "halo bond {b}");
                 }
                 joined.extend(f.bond_pass(&view, &bonds, &theta, &kernel, ids));
             }
