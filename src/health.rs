@@ -104,7 +104,7 @@ fn problem(
     // (Echeck as the screen shows it: with the frozen regions' work, the
     // potential energy of gravity and what dropped particles took)
     let specific = |i: usize| p.s.e[i] + 0.5 * p.s.v[i].norm_squared();
-    let totals = crate::state::Totals::of_run(spec, p);
+    let totals = crate::state::Totals::energies_of_run(spec, p);
     let total = totals.total();
     let echeck = crate::output::echeck(st, &totals);
     if !total.is_finite() || !echeck.is_finite() || echeck.abs() > ECHECK_ABSURD_PERCENT {

@@ -267,9 +267,12 @@ impl Particles {
         self.t[i] = t;
     }
 
-    /// Total mass, g.
+    /// Total mass, g: the exact sum, rounded once (`parallel::sum`), as
+    /// the history's TM (`state::Totals`), so the two agree bit for bit.
     pub fn total_mass(&self) -> f64 {
-        self.m.iter().sum()
+        let mut s = crate::parallel::sum::ExactSum::new();
+        self.m.iter().for_each(|&m| s.add(m));
+        s.value()
     }
 
     /// Turn the continuity group on (density evolved, starting from `rho`)

@@ -1,8 +1,14 @@
 //! The state of a run beyond the particles ([`RunState`]: all of it goes
 //! into restart dumps) and the totals of the energy lines ([`Totals`]).
 
+use rayon::prelude::*;
+
 use crate::config::RunSpec;
+use crate::fields::MIN_CHUNK;
+use crate::parallel::sum::ExactSums;
+use crate::parallel::Split;
 use crate::particles::{Particles, Vec3};
+use crate::physics::gravity::Gravity;
 use crate::stepper::StepperState;
 
 /// The state of the run beyond the particles: all of it goes into restart dumps.
@@ -98,44 +104,80 @@ pub struct Totals {
     pub pe: f64,
 }
 
+// The columns of the totals' first pass (`Totals::sum`); the regions'
+// (ke, te) follow at REGIONS + 2 r.
+const KE: usize = 0;
+const TE: usize = 1;
+const MASS: usize = 2;
+const MOMENTUM: usize = 3;
+const MASS_X: usize = 6;
+const WORK: usize = 9;
+const PE: usize = 10;
+const REGIONS: usize = 11;
+
 impl Totals {
     pub fn of(p: &Particles, n_regions: usize) -> Totals {
+        Totals::sum(p, n_regions, None)
+    }
+
+    /// The totals with the potential energy in `gravity`, if any. Every
+    /// column is an exact sum (`parallel::sum::ExactSums`, correctly
+    /// rounded once), of each rank's share of the particles merged over
+    /// the ranks: the same bits for any split among ranks and threads
+    /// (docs/mpi.md, "Reductions").
+    fn sum(p: &Particles, n_regions: usize, gravity: Option<&Gravity>) -> Totals {
         let n = p.len();
-        let mut t = Totals {
-            ke: 0.0,
-            te: 0.0,
-            mass: 0.0,
-            v_com: 0.0,
-            momentum: Vec3::zeros(),
-            omega: 0.0,
-            regions: vec![(0.0, 0.0); n_regions],
-            work: p.s.work.iter().sum(),
-            pe: 0.0,
-        };
-        let mut xm = Vec3::zeros();
-        for i in 0..n {
-            let (m, v) = (p.m[i], p.s.v[i]);
+        let split = Split::even(n);
+        let work = !p.s.work.is_empty();
+        let first = exact_sums(split.mine(), REGIONS + 2 * n_regions, |i, s| {
+            let (m, v, x) = (p.m[i], p.s.v[i], p.s.x[i]);
             let ke = 0.5 * m * v.norm_squared();
             let te = m * p.s.e[i];
-            t.ke += ke;
-            t.te += te;
-            t.mass += m;
-            t.momentum += m * v;
-            xm += m * p.s.x[i];
-            let r = &mut t.regions[p.region[i] as usize];
-            r.0 += ke;
-            r.1 += te;
-        }
+            s.add(KE, ke);
+            s.add(TE, te);
+            s.add(MASS, m);
+            for a in 0..3 {
+                s.add(MOMENTUM + a, m * v[a]);
+                s.add(MASS_X + a, m * x[a]);
+            }
+            if work {
+                s.add(WORK, p.s.work[i]);
+            }
+            if let Some(g) = gravity {
+                s.add(PE, m * g.potential(&x));
+            }
+            let r = REGIONS + 2 * p.region[i] as usize;
+            s.add(r, ke);
+            s.add(r + 1, te);
+        });
+        let vec3 = |k: usize| Vec3::new(first[k], first[k + 1], first[k + 2]);
+        let mut t = Totals {
+            ke: first[KE],
+            te: first[TE],
+            mass: first[MASS],
+            v_com: 0.0,
+            momentum: vec3(MOMENTUM),
+            omega: 0.0,
+            regions: (0..n_regions)
+                .map(|r| (first[REGIONS + 2 * r], first[REGIONS + 2 * r + 1]))
+                .collect(),
+            work: first[WORK],
+            pe: first[PE],
+        };
         if t.mass > 0.0 {
-            let xc = xm / t.mass;
+            let xc = vec3(MASS_X) / t.mass;
             let vc = t.momentum / t.mass;
             t.v_com = vc.norm();
-            let (mut l, mut inertia) = (Vec3::zeros(), 0.0);
-            for i in 0..n {
+            // the angular momentum about the centre of mass and the inertia
+            let second = exact_sums(split.mine(), 4, |i, s| {
                 let r = p.s.x[i] - xc;
-                l += p.m[i] * r.cross(&(p.s.v[i] - vc));
-                inertia += p.m[i] * r.norm_squared();
-            }
+                let l = p.m[i] * r.cross(&(p.s.v[i] - vc));
+                for a in 0..3 {
+                    s.add(a, l[a]);
+                }
+                s.add(3, p.m[i] * r.norm_squared());
+            });
+            let (l, inertia) = (Vec3::new(second[0], second[1], second[2]), second[3]);
             t.omega = if inertia > 0.0 {
                 l.norm() / inertia
             } else {
@@ -147,7 +189,7 @@ impl Totals {
     /// The totals of a run: [`Totals::of`] with the potential energy of
     /// the run's gravity (§3.15), if it has one.
     pub fn of_run(spec: &RunSpec, p: &Particles) -> Totals {
-        let mut t = Totals::of(p, spec.region_names.len());
+        let mut t = Totals::sum(p, spec.region_names.len(), spec.physics.gravity.as_ref());
         if spec.physics.geometry.is_cylindrical() {
             // the rings' radial momenta cancel around the axis: the body's
             // momentum is along the axis (y) only, and with no swirl its
@@ -160,11 +202,41 @@ impl Totals {
             };
             t.omega = 0.0;
         }
-        if let Some(g) = &spec.physics.gravity {
-            t.pe = g.energy(&p.m, &p.s.x);
-        }
         t
     }
+    /// The energy columns alone — KE, TE, the frozen regions' work and
+    /// gravity's PE, bit for bit those of [`Totals::of_run`]; the other
+    /// fields zero —: what [`Totals::total`] and Echeck read, for the
+    /// health check after every step (4 exact sums per particle instead of
+    /// the 15 or more of the whole totals).
+    pub fn energies_of_run(spec: &RunSpec, p: &Particles) -> Totals {
+        let split = Split::even(p.len());
+        let work = !p.s.work.is_empty();
+        let gravity = spec.physics.gravity.as_ref();
+        let e = exact_sums(split.mine(), 4, |i, s| {
+            let m = p.m[i];
+            s.add(0, 0.5 * m * p.s.v[i].norm_squared());
+            s.add(1, m * p.s.e[i]);
+            if work {
+                s.add(2, p.s.work[i]);
+            }
+            if let Some(g) = gravity {
+                s.add(3, m * g.potential(&p.s.x[i]));
+            }
+        });
+        Totals {
+            ke: e[0],
+            te: e[1],
+            mass: 0.0,
+            v_com: 0.0,
+            momentum: Vec3::zeros(),
+            omega: 0.0,
+            regions: Vec::new(),
+            work: e[2],
+            pe: e[3],
+        }
+    }
+
     /// Kinetic + thermal (+ potential, with gravity) energy, erg.
     pub fn total(&self) -> f64 {
         if self.pe == 0.0 {
@@ -173,6 +245,28 @@ impl Totals {
             self.ke + self.te + self.pe
         }
     }
+}
+
+/// `k` exact sums of the terms `terms(i, sums)` adds for the particles of
+/// `range` (this rank's share), in parallel (the sum is exact, so the
+/// threads' chunks change no bit), merged over the ranks.
+fn exact_sums(
+    range: std::ops::Range<usize>,
+    k: usize,
+    terms: impl Fn(usize, &mut ExactSums) + Sync,
+) -> Vec<f64> {
+    range
+        .into_par_iter()
+        .with_min_len(MIN_CHUNK)
+        .fold(
+            || ExactSums::new(k),
+            |mut s, i| {
+                terms(i, &mut s);
+                s
+            },
+        )
+        .reduce(|| ExactSums::new(k), ExactSums::merge)
+        .all_ranks()
 }
 
 /// How a run that did not fail ended.

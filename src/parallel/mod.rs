@@ -294,6 +294,21 @@ pub fn all_parts<T: Exchange>(local: T) -> Vec<T> {
     split.gather(vec![local])
 }
 
+/// The same number of values from every rank, in rank order (rank 0's
+/// `local`, then rank 1's, …; a rank's several partial reductions). Without
+/// MPI: `local`.
+pub fn all_parts_each<T: Exchange>(local: Vec<T>) -> Vec<T> {
+    if size() == 1 {
+        return local;
+    }
+    let k = local.len();
+    let split = Split {
+        bounds: (0..=size()).map(|r| r * k).collect(),
+        rank: rank(),
+    };
+    split.gather(local)
+}
+
 /// Bounds 0 = b_0 ≤ b_1 ≤ … ≤ b_parts = n that share Σ (cost(i) + 1) as
 /// evenly as contiguous ranges can: b_r is the first index whose prefix sum
 /// reaches r/parts of the total (the + 1 counts a particle's own work).

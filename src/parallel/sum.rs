@@ -9,10 +9,12 @@
 //! cross ranks ([`Exchange`], bit for bit) and are merged; since the result
 //! is the exactly rounded value of the whole sum, it is the same for any
 //! split of the terms and any merge order, and it is the same as one
-//! rank's sum of every term. It is the fixed-order reduction the
-//! distributed totals (energies, Echeck, momentum) are to use once the
-//! particle store is distributed; today the totals are computed by every
-//! rank from the whole replicated store in the serial order (docs/mpi.md).
+//! rank's sum of every term. The run's totals (`state::Totals`: the
+//! energies Echeck is made of, mass, momentum, the centre of mass and the
+//! angular momentum) are summed with it ([`ExactSums`]): each rank its
+//! share, its threads in any chunks, merged over the ranks — the serial
+//! build's bits too, so a distributed store will give the same history
+//! whatever its split (docs/mpi.md).
 
 use super::Exchange;
 
@@ -124,6 +126,51 @@ impl Exchange for ExactSum {
     }
 }
 
+/// Several exact sums side by side (the columns of the run's totals),
+/// crossing ranks in one all-gather.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ExactSums(Vec<ExactSum>);
+
+impl ExactSums {
+    /// `k` empty sums.
+    pub fn new(k: usize) -> ExactSums {
+        ExactSums(vec![ExactSum::new(); k])
+    }
+
+    /// Add the term `x` to sum `k`.
+    #[inline]
+    pub fn add(&mut self, k: usize, x: f64) {
+        self.0[k].add(x);
+    }
+
+    /// Add every term of other sums of the same columns, column by column.
+    pub fn merge(mut self, other: ExactSums) -> ExactSums {
+        debug_assert_eq!(self.0.len(), other.0.len());
+        for (a, b) in self.0.iter_mut().zip(other.0) {
+            *a = std::mem::take(a).merge(b);
+        }
+        self
+    }
+
+    /// Each sum, correctly rounded, of this rank's terms and every other
+    /// rank's (every rank must call it with as many columns): the same bits
+    /// whatever the split of the terms among ranks and threads.
+    pub fn all_ranks(self) -> Vec<f64> {
+        let k = self.0.len();
+        if k == 0 {
+            return Vec::new();
+        }
+        let parts = super::all_parts_each(self.0);
+        let mut cols = vec![ExactSum::new(); k];
+        // rank by rank, column j of each
+        for (j, s) in parts.into_iter().enumerate() {
+            let c = &mut cols[j % k];
+            *c = std::mem::take(c).merge(s);
+        }
+        cols.iter().map(ExactSum::value).collect()
+    }
+}
+
 /// The exactly rounded sum of `f(i)` over this rank's `range` merged with
 /// every other rank's (MPI: one all-gather of partial sums; without MPI,
 /// the one rank's sum).
@@ -204,5 +251,36 @@ mod tests {
             all_ranks_sum(0..xs.len(), |i| xs[i]).to_bits(),
             whole.to_bits()
         );
+    }
+
+    /// Columns summed side by side: each is its own exact sum, whatever
+    /// the split of the items into parts merged in any order.
+    #[test]
+    fn columns_are_exact_sums_of_their_own() {
+        let col = |k: usize, i: usize| ((i * 7 + k * 13) % 17) as f64 * 0.1 - 0.8 * k as f64;
+        let (n, k) = (300, 3);
+        let whole: Vec<f64> = (0..k)
+            .map(|c| sum(&(0..n).map(|i| col(c, i)).collect::<Vec<_>>()))
+            .collect();
+        for parts in 1..=5 {
+            let b = crate::parallel::balanced_bounds(n, parts, |i| i % 3);
+            let mut sums: Vec<ExactSums> = b
+                .windows(2)
+                .map(|w| {
+                    let mut s = ExactSums::new(k);
+                    (w[0]..w[1]).for_each(|i| (0..k).for_each(|c| s.add(c, col(c, i))));
+                    s
+                })
+                .collect();
+            sums.reverse();
+            let merged = sums.into_iter().fold(ExactSums::new(k), ExactSums::merge);
+            let got = merged.all_ranks();
+            assert_eq!(
+                got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                whole.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                "{parts} parts"
+            );
+        }
+        assert!(ExactSums::new(0).all_ranks().is_empty());
     }
 }

@@ -59,12 +59,6 @@ impl Gravity {
             }
         }
     }
-
-    /// The potential energy Σ m φ(x) of a set of particles, erg (summed in
-    /// index order).
-    pub fn energy(&self, m: &[f64], x: &[Vec3]) -> f64 {
-        m.iter().zip(x).map(|(m, x)| m * self.potential(x)).sum()
-    }
 }
 
 #[cfg(test)]
