@@ -102,6 +102,16 @@ impl Exchange for i32 {
     }
 }
 
+impl Exchange for bool {
+    const WORDS: usize = 1;
+    fn pack(&self, out: &mut Vec<u64>) {
+        out.push(*self as u64);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        w[0] != 0
+    }
+}
+
 impl Exchange for usize {
     const WORDS: usize = 1;
     fn pack(&self, out: &mut Vec<u64>) {
@@ -166,6 +176,36 @@ impl Split {
             bounds: balanced_bounds(n, size(), cost),
             rank: rank(),
         }
+    }
+
+    /// The whole range 0..n on this rank alone, whatever the rank count:
+    /// its gather is the identity and calls no other rank (a pass that
+    /// every rank repeats over the whole store, e.g. the dump diagnostics).
+    pub fn whole(n: usize) -> Split {
+        Split {
+            bounds: vec![0, n],
+            rank: 0,
+        }
+    }
+
+    /// The split of another index range that follows this one: rank r's
+    /// bounds `f(b_r)..f(b_{r+1})` (`f` non-decreasing; e.g. the bonds whose
+    /// lower end is in rank r's particles, consecutive in the bonds'
+    /// canonical order).
+    pub fn map_bounds(&self, f: impl Fn(usize) -> usize) -> Split {
+        let bounds: Vec<usize> = self.bounds.iter().map(|&b| f(b)).collect();
+        debug_assert!(bounds.windows(2).all(|w| w[0] <= w[1]));
+        Split {
+            bounds,
+            rank: self.rank,
+        }
+    }
+
+    /// A split with the given bounds seen from rank `rank` (tests of the
+    /// shares: its gather would need that many ranks).
+    #[cfg(test)]
+    pub(crate) fn with_bounds(bounds: Vec<usize>, rank: usize) -> Split {
+        Split { bounds, rank }
     }
 
     /// The number of particles shared.
@@ -252,6 +292,21 @@ pub fn all_parts<T: Exchange>(local: T) -> Vec<T> {
         rank: rank(),
     };
     split.gather(vec![local])
+}
+
+/// The same number of values from every rank, in rank order (rank 0's
+/// `local`, then rank 1's, …; a rank's several partial reductions). Without
+/// MPI: `local`.
+pub fn all_parts_each<T: Exchange>(local: Vec<T>) -> Vec<T> {
+    if size() == 1 {
+        return local;
+    }
+    let k = local.len();
+    let split = Split {
+        bounds: (0..=size()).map(|r| r * k).collect(),
+        rank: rank(),
+    };
+    split.gather(local)
 }
 
 /// Bounds 0 = b_0 ≤ b_1 ≤ … ≤ b_parts = n that share Σ (cost(i) + 1) as

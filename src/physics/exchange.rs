@@ -103,6 +103,36 @@ impl Exchange for Row {
     }
 }
 
+// A bond's plastic state (the trial the strength family's pass 2 gives).
+impl Exchange for super::strength::PairState {
+    const WORDS: usize = 2;
+    fn pack(&self, out: &mut Vec<u64>) {
+        let super::strength::PairState { eps_p, eps_bar } = *self;
+        out.extend([eps_p.to_bits(), eps_bar.to_bits()]);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        super::strength::PairState {
+            eps_p: f64::from_bits(w[0]),
+            eps_bar: f64::from_bits(w[1]),
+        }
+    }
+}
+
+// A particle's yield of the bond ensemble (`yield_ensemble`).
+impl Exchange for super::strength::ensemble::Yielding {
+    const WORDS: usize = 2;
+    fn pack(&self, out: &mut Vec<u64>) {
+        let super::strength::ensemble::Yielding { f, dbar } = *self;
+        out.extend([f.to_bits(), dbar.to_bits()]);
+    }
+    fn unpack(w: &[u64]) -> Self {
+        super::strength::ensemble::Yielding {
+            f: f64::from_bits(w[0]),
+            dbar: f64::from_bits(w[1]),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,5 +258,35 @@ mod tests {
         let back = StageDiag::unpack(&w);
         assert_eq!(back, d);
         assert_eq!(back.dt_fl.to_bits(), (-0.0f64).to_bits());
+    }
+
+    /// A bond's plastic state, a broken flag and a particle's yield cross
+    /// as they left: NaN, −0 and infinities, both values of the flag.
+    #[test]
+    fn bond_states_and_yields_cross_bit_for_bit() {
+        use super::super::strength::{ensemble::Yielding, PairState};
+        let st = PairState {
+            eps_p: -0.0,
+            eps_bar: f64::NAN,
+        };
+        let mut w = Vec::new();
+        st.pack(&mut w);
+        assert_eq!(w.len(), PairState::WORDS);
+        let back = PairState::unpack(&w);
+        assert_eq!(back.eps_p.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(back.eps_bar.to_bits(), f64::NAN.to_bits());
+        for b in [false, true] {
+            let mut w = Vec::new();
+            b.pack(&mut w);
+            assert_eq!((w.len(), bool::unpack(&w)), (bool::WORDS, b));
+        }
+        let y = Yielding {
+            f: 0.75,
+            dbar: f64::INFINITY,
+        };
+        let mut w = Vec::new();
+        y.pack(&mut w);
+        assert_eq!(w.len(), Yielding::WORDS);
+        assert_eq!(Yielding::unpack(&w), y);
     }
 }
