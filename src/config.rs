@@ -103,9 +103,19 @@ pub struct RunSpec {
     /// `debris_cloud TARGET` (§4.4): the reference of the debris-cloud
     /// measures written beside each restart dump; None = off.
     pub debris: Option<crate::physics::strength::debris::Reference>,
-    /// `time_steps = individual` (src/block.rs): the block-step leapfrog in
+    /// `time_steps = individual` (src/sim/block.rs): the block-step leapfrog in
     /// place of the RKF stepper; None = the manual's global step.
-    pub individual: Option<crate::block::Individual>,
+    pub individual: Option<Individual>,
+}
+
+/// `time_steps = individual`: the settings of the block steps
+/// (src/sim/block.rs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Individual {
+    /// The most levels below the top step.
+    pub levels: u32,
+    /// Each particle's step in units of its own physics step.
+    pub courant: f64,
 }
 
 /// The default `max_cou_mult` of a strength run (docs/strength.md).
@@ -370,7 +380,7 @@ fn debris_reference(
 /// frozen region's drive, the wall layers, the inflow and outflow buffer
 /// zones, particle division): each would have to keep etot = e + v²/2 by
 /// hand, and none does in this version.
-/// What `time_steps = individual` (src/block.rs) does not run: every
+/// What `time_steps = individual` (src/sim/block.rs) does not run: every
 /// option that keeps per-particle state across steps, changes the state
 /// between steps or needs the RKF stepper, each refused where the deck
 /// sets it (or at `time_steps`).
@@ -1018,7 +1028,7 @@ pub fn spec_from_problem(
         probes: probes(pr, p)?,
         division: division(pr, p)?,
         debris: debris_reference(pr, p)?,
-        individual: (q.time_steps == "individual").then_some(crate::block::Individual {
+        individual: (q.time_steps == "individual").then_some(Individual {
             levels: q.time_step_levels as u32,
             courant: q.time_step_courant,
         }),

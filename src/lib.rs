@@ -1,5 +1,4 @@
 //! sphc: smooth particle hydrodynamics for hypervelocity impact, a Rust port of SPHC.
-pub mod block;
 pub mod bonds;
 pub mod boundary;
 pub mod cdat;

@@ -54,7 +54,7 @@ pub const JC_RATES: &[&str] = &["total", "plastic"];
 /// Kernel forms.
 pub const KERNELS: &[&str] = &["analytic", "table"];
 /// Time-step schemes: the manual's one step for all particles (§2.4), or
-/// individual power-of-two steps (sphc extension, src/block.rs).
+/// individual power-of-two steps (sphc extension, src/sim/block.rs).
 pub const TIME_STEP_KINDS: &[&str] = &["global", "individual"];
 /// The most levels of individual time steps: steps down to 2^-40 of the
 /// top step, far below any run's need, and ticks still fit in a u64.

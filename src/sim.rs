@@ -6,7 +6,10 @@
 //!             → commit derived fields → history → dumps → screen
 //! finish:     Finished block, CPU summary, status_final.txt, history_final
 //! ```
-//! Every phase runs under its timer (§2.3 CPU SUMMARY).
+//! Every phase runs under its timer (§2.3 CPU SUMMARY). With `time_steps =
+//! individual` the loop is [`block`]'s (the block-step leapfrog).
+
+pub mod block;
 
 use rayon::prelude::*;
 
@@ -470,7 +473,7 @@ pub fn run(
     timers: &mut Timers,
 ) -> Result<crate::health::Ending, RunError> {
     if let Some(ind) = &spec.individual {
-        return crate::block::run(spec, ind, p, st, out, timers);
+        return block::run(spec, ind, p, st, out, timers);
     }
     let cfg = &spec.physics;
     let mut y = p.s.clone();

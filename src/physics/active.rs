@@ -1,5 +1,5 @@
 //! The rates of the particles due at a substep of individual time steps
-//! (`time_steps = individual`, src/block.rs): the phases of
+//! (`time_steps = individual`, src/sim/block.rs): the phases of
 //! [`super::evaluate`] — ghosts, tree and lists, density, EOS, the hydro
 //! pair loop, assemble — with the density sum, the pair loop and assemble
 //! for the due particles only. A neighbour that is not due brings its

@@ -214,7 +214,7 @@ pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Rows {
 /// The fused loop of [`force_pass`] for the real particles `due` only (in
 /// that order; one rank): `rows[k]` is the row of particle `due[k]`, the
 /// same terms in the same order as [`force_pass`] gives it (individual
-/// time steps, src/block.rs).
+/// time steps, src/sim/block.rs).
 pub fn force_pass_of<F: Family>(fam: &F, ctx: &Ctx, due: &[u32]) -> Vec<Row> {
     let sides = fam.sides(ctx);
     due.par_iter()

@@ -95,7 +95,7 @@ pub fn build(
     }
 }
 
-/// [`build`] for a substep of individual time steps (src/block.rs, one
+/// [`build`] for a substep of individual time steps (src/sim/block.rs, one
 /// rank) where only the particles with `due[i]` set need their lists: the
 /// lists of every particle while they are within the skin, else a fresh
 /// tree and the lists of the due particles only (a list build of every

@@ -1,5 +1,5 @@
 //! Individual (block, power-of-two) time steps, `time_steps = individual`
-//! (src/block.rs, src/physics/active.rs), against truths:
+//! (src/sim/block.rs, src/physics/active.rs), against truths:
 //! * an evaluation with every particle due gives exactly (bit for bit) the
 //!   global evaluation's rates, derived fields and step limits;
 //! * the §4.1 shock tube (inputs/shock.inp) against the exact Riemann

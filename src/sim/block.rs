@@ -47,22 +47,13 @@
 
 use rayon::prelude::*;
 
-use crate::config::RunSpec;
+use crate::config::{Individual, RunSpec};
 use crate::output::Output;
 use crate::particles::{Evolved, Particles};
 use crate::physics::active::{evaluate_due, Due};
 use crate::physics::{Consts, Evaluation, Neighbourhood, PhysicsConfig, Scratch};
 use crate::sim::{consts, RunError, RunState};
 use crate::timers::{Phase as T, Timers};
-
-/// `time_steps = individual`: the settings of the block steps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Individual {
-    /// The most levels below the top step.
-    pub levels: u32,
-    /// Each particle's step in units of its own physics step.
-    pub courant: f64,
-}
 
 /// No particle's step more than 2^LIMITER_LEVELS times a neighbour's: the
 /// factor 4 of Saitoh & Makino (2009), with which their blast into cold
