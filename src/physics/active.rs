@@ -126,27 +126,15 @@ pub fn evaluate_due(
         d.rhodelv[i] = -o.drho;
         d.a[i] = o.dv;
         let dt_hy = (s.h[i] / (d.cs[i] + o.mu_max)).min(o.dt);
-        if dt_hy < diag.dt_hy {
-            diag.dt_hy2 = diag.dt_hy;
-            diag.dt_hy = dt_hy;
-            diag.i_hy = i;
-        } else if dt_hy < diag.dt_hy2 {
-            diag.dt_hy2 = dt_hy;
-        }
+        diag.note_hydro(dt_hy, i);
         let an = o.dv.norm();
         let dt_fl = if an > 0.0 {
             (s.h[i] / an).sqrt()
         } else {
             f64::INFINITY
         };
-        if dt_fl < diag.dt_fl {
-            diag.dt_fl = dt_fl;
-            diag.i_fl = i;
-        }
-        if o.visc > diag.visc_max {
-            diag.visc_max = o.visc;
-            diag.visc_pair = (i, o.visc_j);
-        }
+        diag.note_flow(dt_fl, i);
+        diag.note_visc(o.visc, i, o.visc_j);
         out.dv.push(o.dv);
         out.de.push(o.de);
         out.dh.push(o.dh);

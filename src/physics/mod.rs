@@ -141,6 +141,38 @@ impl StageDiag {
         }
     }
 
+    /// Notes particle i's hydro step: the smallest (the earlier particle on
+    /// a tie) and the smallest of the others.
+    #[inline]
+    pub fn note_hydro(&mut self, dt: f64, i: usize) {
+        if dt < self.dt_hy {
+            self.dt_hy2 = self.dt_hy;
+            self.dt_hy = dt;
+            self.i_hy = i;
+        } else if dt < self.dt_hy2 {
+            self.dt_hy2 = dt;
+        }
+    }
+
+    /// Notes particle i's flow step (the earlier particle on a tie).
+    #[inline]
+    pub fn note_flow(&mut self, dt: f64, i: usize) {
+        if dt < self.dt_fl {
+            self.dt_fl = dt;
+            self.i_fl = i;
+        }
+    }
+
+    /// Notes the largest viscosity of particle i, met with j (the earlier
+    /// pair on a tie).
+    #[inline]
+    pub fn note_visc(&mut self, visc: f64, i: usize, j: usize) {
+        if visc > self.visc_max {
+            self.visc_max = visc;
+            self.visc_pair = (i, j);
+        }
+    }
+
     /// The limits of two consecutive index ranges, `self` the earlier, as
     /// one pass over both finds them (`assemble`): the smaller step wins and
     /// an equal one keeps the earlier particle; the second hydro step is the
@@ -601,26 +633,12 @@ fn assemble(
         d.art_visc[i] = o.visc;
         d.rhodelv[i] = -o.drho;
         d.a[i] = dv;
-        let dt_hy = (s.h[i] / (d.cs[i] + o.mu_max)).min(o.dt);
-        if dt_hy < diag.dt_hy {
-            diag.dt_hy2 = diag.dt_hy;
-            diag.dt_hy = dt_hy;
-            diag.i_hy = i;
-        } else if dt_hy < diag.dt_hy2 {
-            diag.dt_hy2 = dt_hy;
-        }
+        diag.note_hydro((s.h[i] / (d.cs[i] + o.mu_max)).min(o.dt), i);
         let an = if frozen { 0.0 } else { dv.norm() };
         if an > 0.0 {
-            let dt_fl = (s.h[i] / an).sqrt();
-            if dt_fl < diag.dt_fl {
-                diag.dt_fl = dt_fl;
-                diag.i_fl = i;
-            }
+            diag.note_flow((s.h[i] / an).sqrt(), i);
         }
-        if o.visc > diag.visc_max {
-            diag.visc_max = o.visc;
-            diag.visc_pair = (i, o.visc_j);
-        }
+        diag.note_visc(o.visc, i, o.visc_j);
     }
     let split = &rows.split;
     if split.parts() > 1 {
