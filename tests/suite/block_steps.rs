@@ -251,34 +251,12 @@ fn sedov_blast_radius_and_energy() {
     let d = run.dump(1);
     let t = common::runs::meta_time(&d);
     let r_st = xi0() * (e_blast * t * t).powf(0.2);
-    // shells one spacing thick; the front where the density falls half-way
-    // from its peak to ρ0 = 1, scanning in from outside
-    let p = &d.particles;
-    let nb = 16;
-    let mut sum = vec![(0.0f64, 0usize); nb];
-    for i in 0..p.len() {
-        let b = (p.s.x[i].norm() / SEDOV_SPACING) as usize;
-        if b < nb {
-            sum[b].0 += p.rho[i];
-            sum[b].1 += 1;
-        }
-    }
-    let (r, rho): (Vec<f64>, Vec<f64>) = sum
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(b, s)| ((b as f64 + 0.5) * SEDOV_SPACING, s.0 / s.1 as f64))
-        .unzip();
-    let (ipk, peak) = rho
-        .iter()
-        .enumerate()
-        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
-    let rs = common::shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, common::Side::Right)
-        .expect("a front");
+    // shells one spacing thick, out to 16 spacings
+    let (rs, peak) = common::blast_radius(&d, SEDOV_SPACING, 16);
     let ec = status_num(run.dir.path(), "Echeck_percent");
     eprintln!(
         "sedov (individual): N {} E {e_blast:.4e} t {t:e} R {rs:.4} Sedov {r_st:.4} ({:+.2} %) peak {peak:.3} Echeck {ec:.3e} %",
-        p.len(),
+        d.particles.len(),
         100.0 * (rs / r_st - 1.0)
     );
     assert!(

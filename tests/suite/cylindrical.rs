@@ -105,31 +105,11 @@ fn blast_energy(d0: &LoadedDump, copies: f64) -> f64 {
             .sum::<f64>()
 }
 
-/// Radius where the density, binned in spherical shells of width `bin`,
-/// falls from its peak to half-way between peak and ρ0 = 1.
+/// The blast radius in spherical shells of width `bin`
+/// (`common::blast_radius`).
 fn blast_radius(d: &LoadedDump, bin: f64) -> f64 {
-    let q = &d.particles;
     let nb = (SEDOV_R_OUT / bin).ceil() as usize;
-    let mut sum = vec![(0.0f64, 0usize); nb];
-    for i in 0..q.len() {
-        let b = (q.s.x[i].norm() / bin) as usize;
-        if b < nb {
-            sum[b].0 += q.rho[i];
-            sum[b].1 += 1;
-        }
-    }
-    let (r, rho): (Vec<f64>, Vec<f64>) = sum
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(b, s)| ((b as f64 + 0.5) * bin, s.0 / s.1 as f64))
-        .unzip();
-    let (ipk, peak) = rho
-        .iter()
-        .enumerate()
-        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
-    common::shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, common::Side::Right)
-        .expect("front")
+    common::blast_radius(d, bin, nb).0
 }
 
 /// ξ = R/(E t²/ρ0)^(1/5) of the last dump.

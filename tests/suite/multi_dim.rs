@@ -346,31 +346,10 @@ fn octant_count(r: f64, s: f64) -> usize {
     c
 }
 
-/// Radius where the density, binned in shells of one spacing, falls from its
-/// peak to half-way between peak and ρ0, scanning in from outside.
+/// The blast front in shells of one spacing (`common::blast_radius`).
 fn blast_radius(d: &LoadedDump) -> (f64, f64) {
-    let q = &d.particles;
     let nb = (SEDOV_R_OUT / SEDOV_SPACING).ceil() as usize;
-    let mut sum = vec![(0.0f64, 0usize); nb];
-    for i in 0..q.len() {
-        let b = (q.s.x[i].norm() / SEDOV_SPACING) as usize;
-        if b < nb {
-            sum[b].0 += q.rho[i];
-            sum[b].1 += 1;
-        }
-    }
-    let (r, rho): (Vec<f64>, Vec<f64>) = sum
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(b, s)| ((b as f64 + 0.5) * SEDOV_SPACING, s.0 / s.1 as f64))
-        .unzip();
-    let (ipk, peak) = rho
-        .iter()
-        .enumerate()
-        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
-    let rs = shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, Side::Right).expect("front");
-    (rs, peak)
+    crate::common::blast_radius(d, SEDOV_SPACING, nb)
 }
 
 #[test]

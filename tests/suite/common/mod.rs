@@ -107,6 +107,34 @@ pub fn shock_position_from(
     })
 }
 
+/// The blast front of a dump: the density binned in `n_bins` spherical
+/// shells of width `bin` about the origin, and the radius where it falls
+/// from its peak to half-way between the peak and ρ0 = 1, scanning in from
+/// outside. Returns (radius, peak shell density).
+pub fn blast_radius(d: &sphc::dump::LoadedDump, bin: f64, n_bins: usize) -> (f64, f64) {
+    let q = &d.particles;
+    let mut sum = vec![(0.0f64, 0usize); n_bins];
+    for i in 0..q.len() {
+        let b = (q.s.x[i].norm() / bin) as usize;
+        if b < n_bins {
+            sum[b].0 += q.rho[i];
+            sum[b].1 += 1;
+        }
+    }
+    let (r, rho): (Vec<f64>, Vec<f64>) = sum
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.1 > 0)
+        .map(|(b, s)| ((b as f64 + 0.5) * bin, s.0 / s.1 as f64))
+        .unzip();
+    let (ipk, peak) = rho
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    let rs = shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, Side::Right).expect("front");
+    (rs, peak)
+}
+
 /// Mean of `vals` over the samples with x in [xa, xb]. Panics (fails the
 /// calling test) if the window holds no sample or the lengths differ.
 pub fn plateau_mean(xs: &[f64], vals: &[f64], xa: f64, xb: f64) -> f64 {
