@@ -536,12 +536,7 @@ pub fn run(
         }
         // §1.4: a single particle that keeps the step far below everyone
         // else's is dropped; the rates are then those of the reduced set
-        if let Some(i) = crate::events::watch_hot(&mut st.drops, &k1.diag, &p.pnum) {
-            out.notice(&format!(
-                "Particle {} is very hot and/or small, DROPPED",
-                p.pnum[i]
-            ));
-            crate::events::drop_particle(&mut st.drops, p, i, cfg.gravity.as_ref());
+        if drop_hot(cfg, p, st, out, &k1.diag) {
             y.clone_from(&p.s);
             scratch = Scratch::default();
             k1 = rhs(cfg, p, &mut scratch, timers, debug).rates(st.time, &y)?;
@@ -573,6 +568,27 @@ pub fn run(
         timers.stop();
     }
     Ok(crate::health::Ending::of(spec, st))
+}
+
+/// §1.4: drops the particle the hot-particle watch names (the message on
+/// the screen, the drop in the run's accounts); true if one was dropped,
+/// and the caller's state and rates are then stale.
+fn drop_hot(
+    cfg: &PhysicsConfig,
+    p: &mut Particles,
+    st: &mut RunState,
+    out: &mut Output,
+    diag: &crate::physics::StageDiag,
+) -> bool {
+    let Some(i) = crate::events::watch_hot(&mut st.drops, diag, &p.pnum) else {
+        return false;
+    };
+    out.notice(&format!(
+        "Particle {} is very hot and/or small, DROPPED",
+        p.pnum[i]
+    ));
+    crate::events::drop_particle(&mut st.drops, p, i, cfg.gravity.as_ref());
+    true
 }
 
 /// Run the loop to its end; a run stopped by an error says so on the screen

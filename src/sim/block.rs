@@ -397,12 +397,7 @@ pub fn run(
         };
         // §1.4: a single particle that keeps the step far below everyone
         // else's is dropped; the rates are then those of the reduced set
-        if let Some(i) = crate::events::watch_hot(&mut st.drops, &start.diag, &p.pnum) {
-            out.notice(&format!(
-                "Particle {} is very hot and/or small, DROPPED",
-                p.pnum[i]
-            ));
-            crate::events::drop_particle(&mut st.drops, p, i, cfg.gravity.as_ref());
+        if super::drop_hot(cfg, p, st, out, &start.diag) {
             y.clone_from(&p.s);
             scratch = Scratch::default();
             start = all_due(cfg, consts(p), st.time, &y, &mut scratch, timers)?;
