@@ -75,6 +75,10 @@ pub fn execute(inv: &Invocation, opts: Options) -> Result<Ending, DriverError> {
             .print_csv(&mut out)
             .map_err(|e| DriverError::Module(format!("print_eos_table: {e}")))?;
     }
+    if inv.mode == Mode::Debug {
+        // before the data folder is made: a refused run leaves nothing behind
+        refuse_debug(&problem)?;
+    }
     let data_dir = data_dir(inv, &problem)?;
     // `sphc d` (§2.2 debug run) shows the status block at every step
     let screen = match (opts.quiet, inv.mode) {
@@ -206,9 +210,28 @@ pub fn run_problem_with(
     setup_only: bool,
     debug: bool,
 ) -> Result<Ending, DriverError> {
+    if debug {
+        refuse_debug(pr)?;
+    }
     let _lock = crate::lock::acquire(dir)?;
     warn_of_earlier_dumps(dir);
     in_pool(|| run_problem_in_pool(pr, dir, screen, setup_only, debug, None))
+}
+
+/// What `sphc d` does not run: the individual time steps, whose debug
+/// traces would be those of the RKF stages (`debug = true` in the deck is
+/// refused with its line by config.rs).
+fn refuse_debug(pr: &Problem) -> Result<(), DriverError> {
+    if pr.params.time_steps != "individual" {
+        return Ok(());
+    }
+    let at = pr
+        .spans
+        .get("time_steps")
+        .map_or_else(|| "the deck".to_string(), |s| s.to_string());
+    Err(DriverError::Module(format!(
+        "{at}: `sphc d` with `time_steps = individual`: not implemented in this version (the debug traces are those of the RKF stages; docs/physics.md, \"Individual time steps\"); run it with `sphc i`"
+    )))
 }
 
 /// A new run (not a restart) in a folder that already holds numbered dumps
@@ -315,16 +338,6 @@ fn run_problem_in_pool(
         println!("{summary}");
     }
     let mut spec = spec_from_problem(pr, &p, dir, screen)?;
-    if debug && spec.individual.is_some() {
-        // `debug = true` in the deck is refused with its line (config.rs)
-        let at = pr
-            .spans
-            .get("time_steps")
-            .map_or_else(|| "the deck".to_string(), |s| s.to_string());
-        return Err(DriverError::Module(format!(
-            "{at}: `sphc d` with `time_steps = individual`: not implemented in this version (the debug traces are those of the RKF stages; docs/physics.md, \"Individual time steps\"); run it with `sphc i`"
-        )));
-    }
     spec.debug |= debug;
     sim::initialise(&spec, &mut p, &mut timers)?;
     crate::config::settle_ambient(&mut spec.physics.boundaries, &p, pr.params.h_factor());

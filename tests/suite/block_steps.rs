@@ -443,17 +443,19 @@ fn unsupported_combinations_are_refused_at_their_line() {
 }
 
 /// `sphc d` traces the RKF stages: with individual steps it is refused,
-/// naming the `time_steps` line, before any work (no dump written).
+/// naming the `time_steps` line, before any work: the data folder it
+/// names is not even created.
 #[test]
 fn debug_mode_is_refused_with_individual_steps() {
     let decks = TempDir::new("block-debug-deck");
     let deck = decks.path().join("sod.inp");
     std::fs::write(&deck, edited_deck("shock.inp", &[INDIVIDUAL])).expect("deck written");
     let run = TempDir::new("block-debug-run");
+    let data = run.path().join("new");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_sphc"))
         .args(["-q", "d", "i"])
         .arg(&deck)
-        .arg(run.path())
+        .arg(&data)
         .output()
         .expect("sphc runs");
     let err = String::from_utf8_lossy(&o.stderr);
@@ -462,5 +464,5 @@ fn debug_mode_is_refused_with_individual_steps() {
         err.contains("sod.inp:") && err.contains("`sphc d` with `time_steps = individual`"),
         "{err}"
     );
-    assert!(!run.path().join("s.00").exists(), "a dump was written");
+    assert!(!data.exists(), "the refused run created its data folder");
 }
