@@ -42,6 +42,8 @@ deck() {
     shift 2
     local args=()
     for e in "$@"; do args+=(-e "$e"); done
+    # with no edits sed would take the deck's name for its script
+    [ ${#args[@]} -gt 0 ] || args=(-e '')
     sed "${args[@]}" "inputs/$file" >"$work/$name.inp"
 }
 
