@@ -561,17 +561,39 @@ fn restart_from_bonds(extra: &str, tag: &str) {
     assert!(!o.status.success());
     let msg = String::from_utf8_lossy(&o.stderr);
     assert!(msg.contains("rs.nbr"), "{msg}");
-    std::fs::copy(run_dir.join("s.02.nbr"), d.path().join("rs.nbr")).unwrap();
-    let o = sphc(d.path(), &["-q", "r", "i", deck_s]);
+    restarted_with_bonds_as_the_run(
+        &run_dir,
+        d.path(),
+        k,
+        4,
+        &|args| sphc(d.path(), args),
+        deck_s,
+    );
+}
+
+/// Restart the run of `run_dir` from dump k, staged in `dir`, with its
+/// s.k.nbr as rs.nbr (`sphc` runs the binary in `dir`); the restart writes
+/// dumps k..=last (with .par and .nbr) and the end files byte for byte as
+/// the uninterrupted run did.
+fn restarted_with_bonds_as_the_run(
+    run_dir: &std::path::Path,
+    dir: &std::path::Path,
+    k: usize,
+    last: usize,
+    sphc: &dyn Fn(&[&str]) -> std::process::Output,
+    deck: &str,
+) {
+    std::fs::copy(run_dir.join(format!("s.{k:02}.nbr")), dir.join("rs.nbr")).unwrap();
+    let o = sphc(&["-q", "r", "i", deck]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let after = "after the restart";
     assert_same_files(
-        &run_dir,
-        d.path(),
-        &dump_files(k..=4, &["", ".par", ".nbr"]),
+        run_dir,
+        dir,
+        &dump_files(k..=last, &["", ".par", ".nbr"]),
         after,
     );
-    assert_same_files(&run_dir, d.path(), &END_FILES, after);
+    assert_same_files(run_dir, dir, &END_FILES, after);
 }
 
 /// Angular momentum L_z about the centre of mass, ω = L/I and the largest
@@ -863,17 +885,14 @@ fn mirror_bond_run_restarts_bit_for_bit() {
     let k = 2;
     let d = TempDir::new("mirror-restart-k2");
     crate::common::runs::stage_restart(&run_dir, d.path(), k);
-    std::fs::copy(run_dir.join("s.02.nbr"), d.path().join("rs.nbr")).unwrap();
-    let o = sphc(d.path(), &["-q", "r", "i", deck_s]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let after = "after the restart";
-    assert_same_files(
+    restarted_with_bonds_as_the_run(
         &run_dir,
         d.path(),
-        &dump_files(k..=4, &["", ".par", ".nbr"]),
-        after,
+        k,
+        4,
+        &|args| sphc(d.path(), args),
+        deck_s,
     );
-    assert_same_files(&run_dir, d.path(), &END_FILES, after);
 }
 
 /// Quiet start with strength (§2.6) in two dumps of one run, `a` before
