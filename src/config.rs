@@ -466,6 +466,7 @@ fn individual_refusals(pr: &Problem, refuse: &mut impl FnMut(Option<Span>, Strin
         ("err_tol", p.err_tol != d.err_tol),
         ("max_cou_mult", p.max_cou_mult != d.max_cou_mult),
         ("courant", p.courant != d.courant),
+        ("time_integrator", p.time_integrator != d.time_integrator),
     ] {
         if differs {
             refuse(set(name), format!("`{name}` has no effect with `time_steps = individual`: it controls the RKF step of §2.4; the leapfrog steps are `time_step_courant` x each particle's limit (docs/physics.md)"));
@@ -1003,6 +1004,8 @@ pub fn spec_from_problem(
         },
         courant: q.courant,
         first_step: 0.1,
+        // (the table's Choice has checked the name)
+        integrator: crate::stepper::Integrator::from_name(&q.time_integrator).unwrap_or_default(),
     };
     let (max_steps, restart_dumps) = if q.eos_test {
         (1, 1)

@@ -38,6 +38,7 @@ mod hard_cases;
 mod hot_drop;
 mod hugoniot;
 mod initial_fields;
+mod integrator;
 mod kernel;
 mod materials;
 mod multi_dim;

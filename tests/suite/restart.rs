@@ -70,6 +70,21 @@ fn shock_tube_restarts_bit_for_bit_on_two_threads() {
     check_restarts(&inputs().join("shock.inp"), 15, &[3, 11], "2");
 }
 
+/// Bogacki–Shampine's first-same-as-last rates are those of the propagated
+/// state, as Fehlberg's are: a restart evaluates them again from rs.
+#[test]
+fn shock_tube_bs32_restarts_bit_for_bit() {
+    let dir = TempDir::new("bs32-deck");
+    let deck = dir.0.join("shock_bs32.inp");
+    let text = common::runs::edited_deck(
+        "shock.inp",
+        &[("err_tol = 1.e-4", "err_tol = 1.e-4\ntime_integrator = bs32")],
+    );
+    std::fs::write(&deck, text).unwrap();
+    check_restarts(&deck, 15, &[0, 7, 14], "1");
+    check_restarts(&deck, 15, &[3, 11], "2");
+}
+
 #[test]
 fn sod2d_restarts_bit_for_bit_on_two_threads() {
     check_restarts(&inputs().join("sod2d.inp"), 3, &[0, 1, 2], "2");

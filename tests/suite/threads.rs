@@ -80,6 +80,16 @@ fn shock_1d_same_bytes_with_1_and_2_threads() {
 }
 
 #[test]
+fn shock_1d_bs32_same_bytes_with_1_and_2_threads() {
+    assert_identical_runs(
+        "shock.inp",
+        &[("err_tol = 1.e-4", "err_tol = 1.e-4\ntime_integrator = bs32")],
+        "shock-bs32",
+        16,
+    );
+}
+
+#[test]
 fn sod_2d_same_bytes_with_1_and_2_threads() {
     // half the end time keeps the test short; walls and corners are all exercised
     assert_identical_runs(
