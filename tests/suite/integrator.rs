@@ -83,10 +83,10 @@ fn an_unknown_integrator_is_an_error_at_its_line() {
         "shock.inp",
         &[(ERR_TOL, "err_tol = 1.e-4\ntime_integrator = rk4")],
     );
-    let e = sphc::problem::load_str(&text, "shock.inp", Some(&common::runs::inputs()))
-        .err()
-        .expect("rk4 accepted")
-        .to_string();
+    let e = match sphc::problem::load_str(&text, "shock.inp", Some(&common::runs::inputs())) {
+        Ok(_) => panic!("rk4 accepted"),
+        Err(e) => e.to_string(),
+    };
     assert!(
         e.contains("shock.inp:12") && e.contains("rkf23") && e.contains("bs32"),
         "{e}"
