@@ -24,7 +24,7 @@ use crate::parallel::Split;
 use crate::particles::{Derived, Evolved, Vec3};
 
 use super::geometry::Geometry;
-use super::neighbours::Neighbourhood;
+use super::neighbours::{GradBatch, GradVisit, Neighbourhood};
 use super::{Consts, PairGeom};
 
 /// What one evaluation offers a family: the state, what the density and
@@ -109,14 +109,36 @@ impl Default for Row {
 /// A family of pair physics; see the module documentation.
 pub trait Family: Sync {
     /// What one entry (real or ghost) brings to this family's pairs.
-    type Side: Copy + Send + Sync;
+    type Side: Copy + Send + Sync + 'static;
     /// Per-particle sums of the family's pair terms.
     type Sum: Copy + Default + Send + Sync;
+    /// Buffers of [`Family::pairs`], made once per worker and reused for
+    /// every particle it computes (not zeroed per batch); `()` for a family
+    /// that computes pair by pair.
+    type Scratch: Default + Send;
     /// The sides of every entry of the neighbourhood (reals then ghosts).
     fn sides(&self, ctx: &Ctx) -> Vec<Self::Side>;
     /// Add the terms of pair (i, j) to i's sums; `a` is i's side, `b` j's,
     /// `j` the entry index (a ghost's source is `ctx.nb.source(j)`).
     fn pair(&self, a: &Self::Side, b: &Self::Side, g: &PairGeom, j: usize, sum: &mut Self::Sum);
+    /// Add the terms of the pairs of batch `b` (2D, 3D) in its order, `side(j)`
+    /// being entry j's side: by default [`Family::pair`] for each. A family
+    /// may compute the batch's terms in one vectorised loop instead, if it
+    /// adds the same terms in the same order.
+    #[inline(always)]
+    fn pairs<'s>(
+        &self,
+        a: &Self::Side,
+        side: impl Fn(usize) -> &'s Self::Side,
+        b: &GradBatch,
+        _scratch: &mut Self::Scratch,
+        sum: &mut Self::Sum,
+    ) {
+        for q in 0..b.len() {
+            let j = b.j[q] as usize;
+            self.pair(a, side(j), &b.geom(q), j, sum);
+        }
+    }
     /// Fold real particle i's sums into its row.
     fn finish(&self, i: usize, sum: &Self::Sum, ctx: &Ctx, row: &mut Row);
 }
@@ -124,6 +146,7 @@ pub trait Family: Sync {
 impl<A: Family, B: Family> Family for (A, B) {
     type Side = (A::Side, B::Side);
     type Sum = (A::Sum, B::Sum);
+    type Scratch = (A::Scratch, B::Scratch);
     fn sides(&self, ctx: &Ctx) -> Vec<Self::Side> {
         self.0
             .sides(ctx)
@@ -136,6 +159,22 @@ impl<A: Family, B: Family> Family for (A, B) {
         self.0.pair(&a.0, &b.0, g, j, &mut sum.0);
         self.1.pair(&a.1, &b.1, g, j, &mut sum.1);
     }
+    /// Each family over the whole batch in turn: their sums are apart, so
+    /// each still adds its terms in the batch's order.
+    #[inline(always)]
+    fn pairs<'s>(
+        &self,
+        a: &Self::Side,
+        side: impl Fn(usize) -> &'s Self::Side,
+        b: &GradBatch,
+        scratch: &mut Self::Scratch,
+        sum: &mut Self::Sum,
+    ) {
+        self.0
+            .pairs(&a.0, |j| &side(j).0, b, &mut scratch.0, &mut sum.0);
+        self.1
+            .pairs(&a.1, |j| &side(j).1, b, &mut scratch.1, &mut sum.1);
+    }
     fn finish(&self, i: usize, sum: &Self::Sum, ctx: &Ctx, row: &mut Row) {
         self.0.finish(i, &sum.0, ctx, row);
         self.1.finish(i, &sum.1, ctx, row);
@@ -147,12 +186,24 @@ impl<A: Family, B: Family> Family for (A, B) {
 impl<F: Family> Family for &F {
     type Side = F::Side;
     type Sum = F::Sum;
+    type Scratch = F::Scratch;
     fn sides(&self, ctx: &Ctx) -> Vec<Self::Side> {
         (**self).sides(ctx)
     }
     #[inline(always)]
     fn pair(&self, a: &Self::Side, b: &Self::Side, g: &PairGeom, j: usize, sum: &mut Self::Sum) {
         (**self).pair(a, b, g, j, sum)
+    }
+    #[inline(always)]
+    fn pairs<'s>(
+        &self,
+        a: &Self::Side,
+        side: impl Fn(usize) -> &'s Self::Side,
+        b: &GradBatch,
+        scratch: &mut Self::Scratch,
+        sum: &mut Self::Sum,
+    ) {
+        (**self).pairs(a, side, b, scratch, sum)
     }
     fn finish(&self, i: usize, sum: &Self::Sum, ctx: &Ctx, row: &mut Row) {
         (**self).finish(i, sum, ctx, row)
@@ -206,7 +257,7 @@ pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Rows {
         .mine()
         .into_par_iter()
         .with_min_len(MIN_CHUNK)
-        .map(|i| row_of(fam, ctx, &sides, i))
+        .map_init(Buffers::default, |buf, i| row_of(fam, ctx, &sides, i, buf))
         .collect();
     Rows { split, rows }
 }
@@ -219,22 +270,61 @@ pub fn force_pass_of<F: Family>(fam: &F, ctx: &Ctx, due: &[u32]) -> Vec<Row> {
     let sides = fam.sides(ctx);
     due.par_iter()
         .with_min_len(MIN_CHUNK)
-        .map(|&i| row_of(fam, ctx, &sides, i as usize))
+        .map_init(Buffers::default, |buf, &i| {
+            row_of(fam, ctx, &sides, i as usize, buf)
+        })
         .collect()
+}
+
+/// A worker's buffers of the fused loop: the pair batch and the family's
+/// own (their contents never outlive a batch, so results do not depend on
+/// how the particles were split among workers).
+#[derive(Default)]
+struct Buffers<S> {
+    batch: GradBatch,
+    fam: S,
 }
 
 /// Real particle i's row: its pair terms gathered in index order, then finished.
 #[inline(always)]
-fn row_of<F: Family>(fam: &F, ctx: &Ctx, sides: &[F::Side], i: usize) -> Row {
-    let a = &sides[i];
-    let mut sum = F::Sum::default();
-    // the pair terms inlined into the loop: the sums stay in registers
-    ctx.nb.for_each_grad_pair(
-        i,
-        #[inline(always)]
-        |j, g| fam.pair(a, &sides[j], g, j, &mut sum),
-    );
+fn row_of<F: Family>(
+    fam: &F,
+    ctx: &Ctx,
+    sides: &[F::Side],
+    i: usize,
+    buf: &mut Buffers<F::Scratch>,
+) -> Row {
+    let mut v = Gather {
+        fam,
+        sides,
+        a: &sides[i],
+        scratch: &mut buf.fam,
+        sum: F::Sum::default(),
+    };
+    ctx.nb.visit_grad(i, &mut buf.batch, &mut v);
     let mut row = Row::default();
-    fam.finish(i, &sum, ctx, &mut row);
+    fam.finish(i, &v.sum, ctx, &mut row);
     row
+}
+
+/// One particle's gather: its side, every entry's sides and its sums.
+struct Gather<'a, F: Family> {
+    fam: &'a F,
+    sides: &'a [F::Side],
+    a: &'a F::Side,
+    scratch: &'a mut F::Scratch,
+    sum: F::Sum,
+}
+
+impl<F: Family> GradVisit for Gather<'_, F> {
+    #[inline(always)]
+    fn pair(&mut self, j: usize, g: &PairGeom) {
+        self.fam.pair(self.a, &self.sides[j], g, j, &mut self.sum);
+    }
+    #[inline(always)]
+    fn batch(&mut self, b: &GradBatch) {
+        let sides = self.sides;
+        self.fam
+            .pairs(self.a, |j| &sides[j], b, self.scratch, &mut self.sum);
+    }
 }

@@ -206,7 +206,89 @@ pub fn in_reach(dx: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
 
 /// Candidates per batch of the pair loops (their stack buffers) in 2D and
 /// 3D (about 28 and 104 candidates per particle at the default h).
-const BATCH: usize = 32;
+pub const BATCH: usize = 32;
+
+/// The pairs in reach of one batch of a particle's candidates (j ≠ i,
+/// r > 0), in list order: field by field, so that a family's terms can be
+/// computed for the whole batch in one loop the compiler vectorises.
+#[derive(Clone, Copy)]
+pub struct GradBatch {
+    /// Number of pairs (the first `n` slots of each array).
+    pub n: usize,
+    /// Entry index j (real or ghost).
+    pub j: [u32; BATCH],
+    /// dx = x_i − x_j by component.
+    pub dx: [f64; BATCH],
+    pub dy: [f64; BATCH],
+    pub dz: [f64; BATCH],
+    /// r = |dx|.
+    pub r: [f64; BATCH],
+    /// h̄ = ½(h_i + h_j).
+    pub h: [f64; BATCH],
+    /// dW/dr / r at (r, h̄): ∇_i W = dx · scale.
+    pub scale: [f64; BATCH],
+}
+
+impl Default for GradBatch {
+    fn default() -> Self {
+        GradBatch {
+            n: 0,
+            j: [0; BATCH],
+            dx: [0.0; BATCH],
+            dy: [0.0; BATCH],
+            dz: [0.0; BATCH],
+            r: [0.0; BATCH],
+            h: [0.0; BATCH],
+            scale: [0.0; BATCH],
+        }
+    }
+}
+
+impl GradBatch {
+    /// The pairs of the batch.
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        self.n.min(BATCH)
+    }
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The geometry of pair `q` (the one the per-pair loop builds).
+    #[inline(always)]
+    pub fn geom(&self, q: usize) -> PairGeom {
+        let dx = Vec3::new(self.dx[q], self.dy[q], self.dz[q]);
+        PairGeom {
+            dx,
+            r: self.r[q],
+            h: self.h[q],
+            grad: dx * self.scale[q],
+        }
+    }
+}
+
+/// What a gradient loop does with its pairs ([`Neighbourhood::visit_grad`]):
+/// one pair at a time (1D), or a batch at a time (2D, 3D; by default each
+/// pair of the batch in order).
+pub trait GradVisit {
+    fn pair(&mut self, j: usize, g: &PairGeom);
+    #[inline(always)]
+    fn batch(&mut self, b: &GradBatch) {
+        for q in 0..b.len() {
+            self.pair(b.j[q] as usize, &b.geom(q));
+        }
+    }
+}
+
+/// A closure visiting pair by pair.
+struct PerPair<'f, F>(&'f mut F);
+
+impl<F: FnMut(usize, &PairGeom)> GradVisit for PerPair<'_, F> {
+    #[inline(always)]
+    fn pair(&mut self, j: usize, g: &PairGeom) {
+        (self.0)(j, g)
+    }
+}
 
 /// r² = |dx|² and whether the pair is in reach ([`reach2`] without the
 /// branch).
@@ -360,7 +442,7 @@ impl<'a> Neighbourhood<'a> {
     /// The gradient pairs one candidate at a time (1D; as
     /// [`Neighbourhood::density_sum_plain`]).
     #[inline(always)]
-    fn grad_pairs_plain<K: Kernel>(&self, k: &K, i: usize, mut f: impl FnMut(usize, &PairGeom)) {
+    fn grad_pairs_plain<K: Kernel, V: GradVisit>(&self, k: &K, i: usize, v: &mut V) {
         let (xi, hi) = (self.pos[i], self.h[i]);
         for j in self.nl.of(i) {
             let dx = xi - self.pos[j as usize];
@@ -377,7 +459,7 @@ impl<'a> Neighbourhood<'a> {
                 h,
                 grad: dx * (k.dw(r, h) / r),
             };
-            f(j as usize, &geom);
+            v.pair(j as usize, &geom);
         }
     }
 
@@ -423,67 +505,56 @@ impl<'a> Neighbourhood<'a> {
     /// once — the loop of gradient sums (forces, velocity derivatives). The
     /// kernel is chosen once per particle, not per pair.
     #[inline]
-    pub fn for_each_grad_pair(&self, i: usize, f: impl FnMut(usize, &PairGeom)) {
+    pub fn for_each_grad_pair(&self, i: usize, mut f: impl FnMut(usize, &PairGeom)) {
+        self.visit_grad(i, &mut GradBatch::default(), &mut PerPair(&mut f));
+    }
+
+    /// [`Neighbourhood::for_each_grad_pair`] handing the pairs to `v`: in 1D
+    /// one at a time ([`GradVisit::pair`]), in 2D and 3D a batch at a time
+    /// ([`GradVisit::batch`], the pairs of up to [`BATCH`] candidates, made
+    /// in `b`, whose earlier contents do not matter); the same pairs in the
+    /// same order either way.
+    #[inline(always)]
+    pub fn visit_grad<V: GradVisit>(&self, i: usize, b: &mut GradBatch, v: &mut V) {
         match self.kernel {
             KernelChoice::Analytic(k) => match k.dim() {
-                1 => self.grad_pairs_plain(&k.fixed::<1>(), i, f),
-                2 => self.grad_pairs_with::<_, _, BATCH>(&k.fixed::<2>(), i, f),
-                _ => self.grad_pairs_with::<_, _, BATCH>(&k.fixed::<3>(), i, f),
+                1 => self.grad_pairs_plain(&k.fixed::<1>(), i, v),
+                2 => self.grad_batches(&k.fixed::<2>(), i, b, v),
+                _ => self.grad_batches(&k.fixed::<3>(), i, b, v),
             },
-            KernelChoice::Table(k) => self.grad_pairs_with::<_, _, BATCH>(k, i, f),
+            KernelChoice::Table(k) => self.grad_batches(k, i, b, v),
         }
     }
 
-    /// The gradient pairs in batches of `B` candidates, as
+    /// The gradient pairs in batches of [`BATCH`] candidates, as
     /// [`Neighbourhood::density_sum_with`]: the pairs in reach (r > 0)
     /// packed, r and dW/dr / r computed in a loop without branches, then
-    /// visited in order.
+    /// the batch handed to `v`.
     #[inline(always)]
-    fn grad_pairs_with<K: Kernel, F: FnMut(usize, &PairGeom), const B: usize>(
-        &self,
-        k: &K,
-        i: usize,
-        mut f: F,
-    ) {
+    fn grad_batches<K: Kernel, V: GradVisit>(&self, k: &K, i: usize, b: &mut GradBatch, v: &mut V) {
         let (xi, hi) = (self.pos[i], self.h[i]);
-        let mut js = [0u32; B];
-        let mut dxs = [Vec3::zeros(); B];
-        let mut r2s = [0.0; B];
-        let mut hs = [0.0; B];
-        let mut rs = [0.0; B];
-        let mut scale = [0.0; B];
-        self.nl.for_each_batch::<B>(i, |chunk| {
+        self.nl.for_each_batch::<BATCH>(i, |chunk| {
             let mut n = 0;
             for &j in chunk {
                 let dx = xi - self.pos[j as usize];
                 let hj = self.h[j as usize];
                 let (r2, inside) = pair_r2(&dx, hi, hj, self.support);
-                let slot = n % B;
-                js[slot] = j;
-                dxs[slot] = dx;
-                r2s[slot] = r2;
-                hs[slot] = 0.5 * (hi + hj);
+                // n < BATCH here (n ≤ the candidate's place in its chunk)
+                let slot = n % BATCH;
+                b.j[slot] = j;
+                b.dx[slot] = dx.x;
+                b.dy[slot] = dx.y;
+                b.dz[slot] = dx.z;
+                b.r[slot] = r2;
+                b.h[slot] = 0.5 * (hi + hj);
                 n += usize::from(inside & (r2 != 0.0));
             }
-            for ((r, s), (&r2, &h)) in rs
-                .iter_mut()
-                .zip(scale.iter_mut())
-                .zip(r2s.iter().zip(&hs))
-                .take(n)
-            {
-                *r = r2.sqrt();
+            b.n = n;
+            for ((r, s), &h) in b.r.iter_mut().zip(b.scale.iter_mut()).zip(&b.h).take(n) {
+                *r = r.sqrt();
                 *s = k.dw(*r, h) / *r;
             }
-            for q in 0..n {
-                let dx = dxs[q];
-                let geom = PairGeom {
-                    dx,
-                    r: rs[q],
-                    h: hs[q],
-                    grad: dx * scale[q],
-                };
-                f(js[q] as usize, &geom);
-            }
+            v.batch(b);
         });
     }
 

@@ -125,6 +125,7 @@ pub fn diffusion_pair(a: &Side, b: &Side, g: &PairGeom, f: &Diffusion) -> (f64, 
 impl Family for Diffusion {
     type Side = Side;
     type Sum = Sum;
+    type Scratch = ();
 
     fn sides(&self, ctx: &Ctx) -> Vec<Side> {
         let (nb, c, s) = (&ctx.nb, &ctx.c, ctx.s);

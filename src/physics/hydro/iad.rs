@@ -194,6 +194,7 @@ impl HydroIad<'_> {
 impl Family for HydroIad<'_> {
     type Side = IadSide;
     type Sum = Acc;
+    type Scratch = ();
 
     fn sides(&self, ctx: &Ctx) -> Vec<IadSide> {
         let base = self.base.sides(ctx);

@@ -24,8 +24,9 @@ pub use params::{HydroParams, HYDRO_PARAMS};
 use crate::particles::Vec3;
 
 use super::family::{Ctx, Family, Row};
+use super::neighbours::GradBatch;
 use super::PairGeom;
-use pair::{hydro_pair, PairParams, Side};
+use pair::{hydro_batch, hydro_pair, PairParams, Side, SideBatch, TermBatch};
 
 /// The hydro family of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,9 +110,17 @@ impl Acc {
     }
 }
 
+/// The buffers of a batch of hydro pairs (a worker's, [`Family::Scratch`]).
+#[derive(Default)]
+pub struct Batch {
+    sides: SideBatch,
+    terms: TermBatch,
+}
+
 impl Family for Hydro {
     type Side = Side;
     type Sum = Acc;
+    type Scratch = Batch;
 
     /// What each entry brings to its pairs: a real particle its own values,
     /// a ghost its source's (as its boundary gives them) and its own velocity.
@@ -142,14 +151,14 @@ impl Family for Hydro {
             .map(|j| {
                 let q = nb.source(j);
                 let st = ctx.state(j);
-                Side {
-                    m: c.m[q],
-                    rho: st.rho,
-                    p: st.p,
-                    cs: st.cs,
-                    v: nb.velocity(s, j),
-                    balsara: if balsara.is_empty() { 1.0 } else { balsara[q] } * alpha(q),
-                }
+                Side::new(
+                    c.m[q],
+                    st.rho,
+                    st.p,
+                    st.cs,
+                    nb.velocity(s, j),
+                    if balsara.is_empty() { 1.0 } else { balsara[q] } * alpha(q),
+                )
             })
             .collect()
     }
@@ -157,6 +166,27 @@ impl Family for Hydro {
     #[inline(always)]
     fn pair(&self, a: &Side, b: &Side, g: &PairGeom, j: usize, out: &mut Acc) {
         out.add(&hydro_pair(a, b, g, &self.pair), j);
+    }
+
+    /// The batch's terms in one vectorised loop ([`pair::hydro_batch`], the
+    /// same bits as [`hydro_pair`]), then added in order with the sums in
+    /// registers.
+    #[inline(always)]
+    fn pairs<'s>(
+        &self,
+        a: &Side,
+        side: impl Fn(usize) -> &'s Side,
+        g: &GradBatch,
+        buf: &mut Batch,
+        out: &mut Acc,
+    ) {
+        buf.sides.gather(g, side);
+        hydro_batch(a, &buf.sides, g, &self.pair, &mut buf.terms);
+        let mut acc = *out;
+        for q in 0..g.len() {
+            acc.add(&buf.terms.get(q), g.j[q] as usize);
+        }
+        *out = acc;
     }
 
     fn finish(&self, i: usize, o: &Acc, ctx: &Ctx, row: &mut Row) {

@@ -21,6 +21,7 @@
 //!   pair mean of the switch f = |∇·v| / (|∇·v| + |∇×v| + 1e-4 c/h).
 
 use crate::particles::Vec3;
+use crate::physics::neighbours::{GradBatch, BATCH};
 pub use crate::physics::PairGeom;
 
 /// What one particle brings to a pair interaction.
@@ -33,6 +34,23 @@ pub struct Side {
     pub v: Vec3,
     /// Balsara factor (1 when the switch is off).
     pub balsara: f64,
+    /// P/ρ², the side's pressure coefficient of eq. (4), formed once per
+    /// entry instead of once per pair (the same division, so the same bits).
+    pub pr: f64,
+}
+
+impl Side {
+    pub fn new(m: f64, rho: f64, p: f64, cs: f64, v: Vec3, balsara: f64) -> Side {
+        Side {
+            m,
+            rho,
+            p,
+            cs,
+            v,
+            balsara,
+            pr: p / (rho * rho),
+        }
+    }
 }
 
 /// Artificial-viscosity and formulation switches for the pair functions.
@@ -81,7 +99,7 @@ pub fn pressure_coefficients(a: &Side, b: &Side, pp: &PairParams) -> (f64, f64) 
         let q = 1.0 / (a.rho * b.rho);
         (a.p * q, b.p * q)
     } else {
-        (a.p / (a.rho * a.rho), b.p / (b.rho * b.rho))
+        (a.pr, b.pr)
     }
 }
 
@@ -119,6 +137,131 @@ pub fn hydro_pair(a: &Side, b: &Side, g: &PairGeom, pp: &PairParams) -> PairTerm
     }
 }
 
+/// The sides of a batch's pairs field by field, gathered once per batch so
+/// that [`hydro_batch`] reads contiguous arrays.
+#[derive(Clone, Copy, Default)]
+pub struct SideBatch {
+    pub m: [f64; BATCH],
+    pub rho: [f64; BATCH],
+    pub p: [f64; BATCH],
+    pub pr: [f64; BATCH],
+    pub cs: [f64; BATCH],
+    pub vx: [f64; BATCH],
+    pub vy: [f64; BATCH],
+    pub vz: [f64; BATCH],
+    pub balsara: [f64; BATCH],
+}
+
+impl SideBatch {
+    /// The sides of the pairs of `g` into the first slots, `side(j)` being
+    /// entry j's.
+    #[inline(always)]
+    pub fn gather<'s>(&mut self, g: &GradBatch, side: impl Fn(usize) -> &'s Side) {
+        let b = self;
+        for q in 0..g.len() {
+            let s = side(g.j[q] as usize);
+            b.m[q] = s.m;
+            b.rho[q] = s.rho;
+            b.p[q] = s.p;
+            b.pr[q] = s.pr;
+            b.cs[q] = s.cs;
+            b.vx[q] = s.v.x;
+            b.vy[q] = s.v.y;
+            b.vz[q] = s.v.z;
+            b.balsara[q] = s.balsara;
+        }
+    }
+}
+
+/// The terms of a batch's pairs field by field ([`PairTerms`] of each).
+#[derive(Clone, Copy, Default)]
+pub struct TermBatch {
+    pub dvx: [f64; BATCH],
+    pub dvy: [f64; BATCH],
+    pub dvz: [f64; BATCH],
+    pub de: [f64; BATCH],
+    pub drho: [f64; BATCH],
+    pub mu: [f64; BATCH],
+    pub visc: [f64; BATCH],
+}
+
+impl TermBatch {
+    /// Pair `q`'s terms.
+    #[inline(always)]
+    pub fn get(&self, q: usize) -> PairTerms {
+        PairTerms {
+            dv: Vec3::new(self.dvx[q], self.dvy[q], self.dvz[q]),
+            de: self.de[q],
+            drho: self.drho[q],
+            mu: self.mu[q],
+            visc: self.visc[q],
+        }
+    }
+}
+
+/// [`hydro_pair`] for every pair of a batch, into the first slots of `t`:
+/// particle `a` with the sides `b` over the geometry `g`. The same operations in the same order as
+/// [`hydro_pair`], so the same bits, but in one loop without branches that
+/// the compiler vectorises: the viscosity is computed for every pair and
+/// kept for the approaching ones (a branch on approach is mispredicted
+/// about half the time), the pressure form is fixed for the whole loop.
+#[inline(always)]
+pub fn hydro_batch(a: &Side, b: &SideBatch, g: &GradBatch, pp: &PairParams, t: &mut TermBatch) {
+    if pp.alt_pressure {
+        batch_terms::<true>(a, b, g, pp, t)
+    } else {
+        batch_terms::<false>(a, b, g, pp, t)
+    }
+}
+
+/// [`hydro_batch`] with the pressure form fixed at compile time.
+#[inline(always)]
+fn batch_terms<const ALT: bool>(
+    a: &Side,
+    b: &SideBatch,
+    g: &GradBatch,
+    pp: &PairParams,
+    t: &mut TermBatch,
+) {
+    for q in 0..g.len() {
+        let (dx, dy, dz, s) = (g.dx[q], g.dy[q], g.dz[q], g.scale[q]);
+        // ∇W = dx · scale, v_ab = v_a − v_b, the dot products as
+        // `Vector3::dot` forms them: (x x' + y y') + z z'
+        let (gx, gy, gz) = (dx * s, dy * s, dz * s);
+        let (ux, uy, uz) = (a.v.x - b.vx[q], a.v.y - b.vy[q], a.v.z - b.vz[q]);
+        let vdotx = ux * dx + uy * dy + uz * dz;
+        let vdotg = ux * gx + uy * gy + uz * gz;
+        // viscosity (as `viscosity`), kept only on approach
+        let (h, r) = (g.h[q], g.r[q]);
+        let mu_c = h * vdotx / (r * r + 0.01 * h * h);
+        let c = 0.5 * (a.cs + b.cs[q]);
+        let rho = 0.5 * (a.rho + b.rho[q]);
+        let f = 0.5 * (a.balsara + b.balsara[q]);
+        let pi_c = f * (-pp.av_alpha * c * mu_c + pp.av_beta * mu_c * mu_c) / rho;
+        let separating = vdotx >= 0.0;
+        let pi = if separating { 0.0 } else { pi_c };
+        let mu = if separating { 0.0 } else { mu_c };
+        // pressure coefficients (as `pressure_coefficients`)
+        let (pa, pb) = if ALT {
+            let k = 1.0 / (a.rho * b.rho[q]);
+            (a.p * k, b.p[q] * k)
+        } else {
+            (a.pr, b.pr[q])
+        };
+        let m = b.m[q];
+        let fv = -m * (pa + pb + pi);
+        t.dvx[q] = fv * gx;
+        t.dvy[q] = fv * gy;
+        t.dvz[q] = fv * gz;
+        t.de[q] = m * (pa + 0.5 * pi) * vdotg;
+        t.drho[q] = m * vdotg;
+        t.mu[q] = mu.abs();
+        // visc_strength, zero where Π is
+        let vs = if c > 0.0 { pi * rho / (c * c) } else { 0.0 };
+        t.visc[q] = if pi == 0.0 { 0.0 } else { vs };
+    }
+}
+
 /// Both sides of a pair at once: (terms for a, terms for b).
 #[inline]
 pub fn hydro_pair_sym(a: &Side, b: &Side, g: &PairGeom, pp: &PairParams) -> (PairTerms, PairTerms) {
@@ -134,22 +277,8 @@ pub(crate) mod tests {
 
     /// Two unequal sides and a pair geometry (the other pair tests' too).
     pub(crate) fn sides() -> (Side, Side, PairGeom) {
-        let a = Side {
-            m: 0.3,
-            rho: 2.0,
-            p: 5.0,
-            cs: 3.0,
-            v: Vec3::new(1.0, -0.5, 0.2),
-            balsara: 0.7,
-        };
-        let b = Side {
-            m: 0.7,
-            rho: 1.1,
-            p: 1.5,
-            cs: 1.2,
-            v: Vec3::new(-0.4, 0.3, 0.0),
-            balsara: 0.9,
-        };
+        let a = Side::new(0.3, 2.0, 5.0, 3.0, Vec3::new(1.0, -0.5, 0.2), 0.7);
+        let b = Side::new(0.7, 1.1, 1.5, 1.2, Vec3::new(-0.4, 0.3, 0.0), 0.9);
         let dx = Vec3::new(0.3, 0.1, -0.2);
         let r = dx.norm();
         let g = PairGeom {
@@ -208,6 +337,67 @@ pub(crate) mod tests {
         let (ta, tb) = hydro_pair_sym(&a, &b, &g, &pp);
         assert_eq!(ta, hydro_pair(&a, &b, &g, &pp));
         assert_eq!(tb, hydro_pair(&b, &a, &g.reversed(), &pp));
+    }
+
+    /// A batch of pairs with i's side `a`: neighbours approaching and
+    /// separating, with and without sound speed or viscosity factor.
+    fn batch_of(a: &Side) -> (Vec<Side>, GradBatch) {
+        let mut sides = Vec::new();
+        let mut g = GradBatch::default();
+        for q in 0..BATCH - 3 {
+            let t = q as f64;
+            let v = Vec3::new((0.7 * t).sin(), (1.3 * t).cos(), 0.1 * t - 1.0);
+            let cs = if q % 7 == 3 { 0.0 } else { 1.0 + 0.1 * t };
+            let balsara = if q % 5 == 2 { 0.0 } else { 0.5 + 0.01 * t };
+            sides.push(Side::new(
+                0.5 + 0.01 * t,
+                1.0 + 0.05 * t,
+                2.0 - 0.03 * t,
+                cs,
+                v,
+                balsara,
+            ));
+            let dx = Vec3::new((0.3 * t).cos(), (0.9 * t).sin(), 0.2 - 0.01 * t) * 0.4;
+            let r = dx.norm();
+            g.j[q] = q as u32;
+            (g.dx[q], g.dy[q], g.dz[q]) = (dx.x, dx.y, dx.z);
+            g.r[q] = r;
+            g.h[q] = 0.3 + 0.01 * t;
+            g.scale[q] = -(1.0 + t) / r;
+        }
+        // a neighbour at rest relative to a: v_ab = 0, no viscosity
+        sides[4].v = a.v;
+        g.n = BATCH - 3;
+        (sides, g)
+    }
+
+    #[test]
+    fn batch_terms_are_the_pair_terms_bit_for_bit() {
+        let (a, _, _) = sides();
+        let (bs, g) = batch_of(&a);
+        let mut b = SideBatch::default();
+        b.gather(&g, |j| &bs[j]);
+        let mut approaching = 0;
+        for (alpha, beta, alt) in [(1.0, 2.0, false), (1.0, 2.0, true), (0.0, 0.0, false)] {
+            let pp = PairParams {
+                av_alpha: alpha,
+                av_beta: beta,
+                alt_pressure: alt,
+            };
+            let mut t = TermBatch::default();
+            hydro_batch(&a, &b, &g, &pp, &mut t);
+            for q in 0..g.len() {
+                let want = hydro_pair(&a, &bs[q], &g.geom(q), &pp);
+                let got = t.get(q);
+                let bits = |x: &PairTerms| {
+                    [x.dv.x, x.dv.y, x.dv.z, x.de, x.drho, x.mu, x.visc].map(f64::to_bits)
+                };
+                assert_eq!(bits(&got), bits(&want), "pair {q} {pp:?}");
+                approaching += usize::from(want.visc > 0.0);
+            }
+        }
+        // both kinds of pair are in the batch
+        assert!(approaching > 0 && approaching < 2 * g.len());
     }
 
     #[test]

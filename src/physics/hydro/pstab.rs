@@ -137,6 +137,7 @@ pub fn pressure_fix_pair(a: &Side, b: &Side, g: &PairGeom, f: &PressureFix) -> (
 impl Family for PressureFix {
     type Side = Side;
     type Sum = Sum;
+    type Scratch = ();
 
     fn sides(&self, ctx: &Ctx) -> Vec<Side> {
         let (nb, c, s) = (&ctx.nb, &ctx.c, ctx.s);

@@ -91,7 +91,7 @@ pub fn rz_pair(
 ) -> (Vec3, f64, f64, f64, f64, f64) {
     let (pi, mu) = viscosity(&a.s, &b.s, g, pp);
     let vdotg = (a.s.v - b.s.v).dot(&g.grad);
-    let (aa, ab) = (a.s.p / (a.s.rho * a.s.rho), b.s.p / (b.s.rho * b.s.rho));
+    let (aa, ab) = (a.s.pr, b.s.pr);
     let w = 0.5 * (a.r + b.r) / a.r * b.s.m;
     let c = 0.5 * (a.s.cs + b.s.cs);
     let rho = 0.5 * (a.s.rho + b.s.rho);
@@ -108,6 +108,7 @@ pub fn rz_pair(
 impl Family for HydroRz {
     type Side = Side;
     type Sum = Acc;
+    type Scratch = ();
 
     fn sides(&self, ctx: &Ctx) -> Vec<Side> {
         let mut xi = if self.shear_limiter {
@@ -130,14 +131,14 @@ impl Family for HydroRz {
                 let st = ctx.state(j);
                 let r = axis_radius(s.x[q].x, s.h[q]);
                 Side {
-                    s: PairSide {
-                        m: c.m[q] / (2.0 * std::f64::consts::PI * r),
-                        rho: st.rho,
-                        p: st.p,
-                        cs: st.cs,
-                        v: nb.velocity(s, j),
-                        balsara: if xi.is_empty() { 1.0 } else { xi[q] },
-                    },
+                    s: PairSide::new(
+                        c.m[q] / (2.0 * std::f64::consts::PI * r),
+                        st.rho,
+                        st.p,
+                        st.cs,
+                        nb.velocity(s, j),
+                        if xi.is_empty() { 1.0 } else { xi[q] },
+                    ),
                     r,
                 }
             })
@@ -188,14 +189,7 @@ mod tests {
         let mu = m_ring / (2.0 * std::f64::consts::PI * r);
         (
             Side {
-                s: PairSide {
-                    m: mu,
-                    rho,
-                    p,
-                    cs: 1.5,
-                    v,
-                    balsara: 1.0,
-                },
+                s: PairSide::new(mu, rho, p, 1.5, v, 1.0),
                 r,
             },
             m_ring,

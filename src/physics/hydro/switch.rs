@@ -125,6 +125,7 @@ pub struct Sum {
 impl Family for ViscSwitch {
     type Side = Side;
     type Sum = Sum;
+    type Scratch = ();
 
     fn sides(&self, ctx: &Ctx) -> Vec<Side> {
         let (nb, c, s) = (&ctx.nb, &ctx.c, ctx.s);

@@ -78,6 +78,7 @@ impl Xsph {
 impl Family for Xsph {
     type Side = Side;
     type Sum = Sum;
+    type Scratch = ();
 
     fn sides(&self, ctx: &Ctx) -> Vec<Side> {
         let delta = self.corrections(ctx);
