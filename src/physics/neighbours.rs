@@ -280,6 +280,31 @@ pub trait GradVisit {
     }
 }
 
+/// `f()` compiled for AVX2 when the CPU has it (detected at run time, the
+/// answer cached by the standard library), else as the build's baseline
+/// (SSE2). The pair loops' batch loops run through it: their arithmetic is
+/// vectorised four doubles wide instead of two. The operations are the
+/// same IEEE operations in the same order — no fused multiply-add is
+/// enabled or formed — so the results are the same bits on either path.
+/// `f` should be marked `#[inline(always)]`, so that its body is compiled
+/// within the AVX2 function.
+#[inline(always)]
+pub fn wide<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (just detected)
+        return unsafe { avx2(f) };
+    }
+    f()
+}
+
+/// `f()` compiled with AVX2 enabled ([`wide`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn avx2<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
 /// A closure visiting pair by pair.
 struct PerPair<'f, F>(&'f mut F);
 
@@ -489,10 +514,16 @@ impl<'a> Neighbourhood<'a> {
                 ms[slot] = m[j];
                 n += usize::from(inside);
             }
-            for (t, ((&r2, &h), &mj)) in terms.iter_mut().zip(r2s.iter().zip(&hs).zip(&ms)).take(n)
-            {
-                *t = mj * k.w(r2.sqrt(), h);
-            }
+            wide(
+                #[inline(always)]
+                || {
+                    for (t, ((&r2, &h), &mj)) in
+                        terms.iter_mut().zip(r2s.iter().zip(&hs).zip(&ms)).take(n)
+                    {
+                        *t = mj * k.w(r2.sqrt(), h);
+                    }
+                },
+            );
             for &t in &terms[..n] {
                 sum += t;
             }
@@ -550,10 +581,15 @@ impl<'a> Neighbourhood<'a> {
                 n += usize::from(inside & (r2 != 0.0));
             }
             b.n = n;
-            for ((r, s), &h) in b.r.iter_mut().zip(b.scale.iter_mut()).zip(&b.h).take(n) {
-                *r = r.sqrt();
-                *s = k.dw(*r, h) / *r;
-            }
+            wide(
+                #[inline(always)]
+                || {
+                    for ((r, s), &h) in b.r.iter_mut().zip(b.scale.iter_mut()).zip(&b.h).take(n) {
+                        *r = r.sqrt();
+                        *s = k.dw(*r, h) / *r;
+                    }
+                },
+            );
             v.batch(b);
         });
     }

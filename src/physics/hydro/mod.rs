@@ -169,7 +169,8 @@ impl Family for Hydro {
     }
 
     /// The batch's terms in one vectorised loop ([`pair::hydro_batch`], the
-    /// same bits as [`hydro_pair`]), then added in order with the sums in
+    /// same bits as [`hydro_pair`]; AVX2 where the CPU has it,
+    /// `neighbours::wide`), then added in order with the sums in
     /// registers.
     #[inline(always)]
     fn pairs<'s>(
@@ -180,8 +181,14 @@ impl Family for Hydro {
         buf: &mut Batch,
         out: &mut Acc,
     ) {
-        buf.sides.gather(g, side);
-        hydro_batch(a, &buf.sides, g, &self.pair, &mut buf.terms);
+        let pp = &self.pair;
+        super::neighbours::wide(
+            #[inline(always)]
+            || {
+                buf.sides.gather(g, side);
+                hydro_batch(a, &buf.sides, g, pp, &mut buf.terms);
+            },
+        );
         let mut acc = *out;
         for q in 0..g.len() {
             acc.add(&buf.terms.get(q), g.j[q] as usize);

@@ -386,13 +386,20 @@ pub(crate) mod tests {
             };
             let mut t = TermBatch::default();
             hydro_batch(&a, &b, &g, &pp, &mut t);
-            for q in 0..g.len() {
-                let want = hydro_pair(&a, &bs[q], &g.geom(q), &pp);
+            // compiled for AVX2 (where the CPU has it), the same bits
+            let mut tw = TermBatch::default();
+            crate::physics::neighbours::wide(
+                #[inline(always)]
+                || hydro_batch(&a, &b, &g, &pp, &mut tw),
+            );
+            for (q, bq) in bs.iter().enumerate().take(g.len()) {
+                let want = hydro_pair(&a, bq, &g.geom(q), &pp);
                 let got = t.get(q);
                 let bits = |x: &PairTerms| {
                     [x.dv.x, x.dv.y, x.dv.z, x.de, x.drho, x.mu, x.visc].map(f64::to_bits)
                 };
                 assert_eq!(bits(&got), bits(&want), "pair {q} {pp:?}");
+                assert_eq!(bits(&tw.get(q)), bits(&want), "AVX2, pair {q} {pp:?}");
                 approaching += usize::from(want.visc > 0.0);
             }
         }
