@@ -117,6 +117,12 @@ impl Node {
 }
 
 impl Node {
+    /// The largest side of the box along the active axes.
+    #[inline]
+    fn side(&self, dim: usize) -> f64 {
+        (0..dim).fold(0.0f64, |m, a| m.max(self.hi[a] - self.lo[a]))
+    }
+
     /// Squared gap between two boxes (0 if they overlap).
     #[inline]
     fn box_dist2(&self, other: &Node) -> f64 {
@@ -146,6 +152,9 @@ pub struct Tree {
     packed: Vec<[f64; 4]>,
     /// Leaf node ids in slot (Morton) order.
     leaves: Vec<u32>,
+    /// Each leaf's largest box side when the tree was built (the measure
+    /// of [`Tree::refit`]'s growth).
+    side0: Vec<f64>,
 }
 
 impl Tree {
@@ -177,6 +186,7 @@ impl Tree {
                 perm,
                 packed,
                 leaves: Vec::new(),
+                side0: Vec::new(),
             };
         }
         let (nodes, perm, packed) = build_nodes(dim, packed, perm, parallel_split);
@@ -184,13 +194,75 @@ impl Tree {
             .filter(|&id| nodes[id as usize].n_child == 0)
             .collect();
         leaves.sort_unstable_by_key(|&id| nodes[id as usize].start);
+        let side0 = leaves
+            .iter()
+            .map(|&id| nodes[id as usize].side(dim))
+            .collect();
         Tree {
             dim,
             nodes,
             perm,
             packed,
             leaves,
+            side0,
         }
+    }
+
+    /// Refit the tree to moved particles (the same entries, `pos` and `h`
+    /// of every one): each node keeps its particles, its box and hmax are
+    /// recomputed bottom-up — a leaf's from its particles, a parent's from
+    /// its children — so every box is again the tight box of its particles
+    /// and every query gives the lists of the moved particles exactly (the
+    /// prune needs boxes that hold their particles, not boxes cut at the
+    /// centres). O(N), without the partition of a build; the boxes may
+    /// overlap more than a build's, which costs the queries time only.
+    /// Returns the largest growth of a leaf's largest box side since the
+    /// build, in units of the leaf's hmax: the caller's measure of when a
+    /// rebuild pays.
+    pub fn refit(&mut self, pos: &[Vec3], h: &[f64]) -> f64 {
+        debug_assert_eq!(pos.len(), self.len());
+        debug_assert_eq!(h.len(), self.len());
+        self.packed
+            .par_iter_mut()
+            .zip(self.perm.par_iter())
+            .with_min_len(PARTITION_CHUNK)
+            .for_each(|(p, &i)| {
+                let (x, hh) = (pos[i as usize], h[i as usize]);
+                *p = [x[0], x[1], x[2], hh];
+            });
+        let packed = &self.packed;
+        let nodes = &self.nodes;
+        let boxes: Vec<NodeBox> = self
+            .leaves
+            .par_iter()
+            .with_min_len(LEAVES_PER_TASK)
+            .map(|&id| {
+                let nd = &nodes[id as usize];
+                node_box(&packed[nd.start as usize..nd.end as usize])
+            })
+            .collect();
+        let mut growth = 0.0f64;
+        for ((&id, (lo, hi, hmax)), &side0) in self.leaves.iter().zip(boxes).zip(&self.side0) {
+            let nd = &mut self.nodes[id as usize];
+            (nd.lo, nd.hi, nd.hmax) = (lo, hi, hmax);
+            growth = growth.max((nd.side(self.dim) - side0) / hmax);
+        }
+        // children come after their parent (both builds number them so)
+        for id in (0..self.nodes.len()).rev() {
+            let nd = &self.nodes[id];
+            if nd.n_child == 0 {
+                continue;
+            }
+            debug_assert!(nd.first_child as usize > id);
+            let kids = nd.first_child as usize..(nd.first_child + nd.n_child) as usize;
+            let merged = self.nodes[kids]
+                .iter()
+                .map(|k| (k.lo, k.hi, k.hmax))
+                .fold(empty_box(), merge_box);
+            let nd = &mut self.nodes[id];
+            (nd.lo, nd.hi, nd.hmax) = merged;
+        }
+        growth
     }
 
     /// Active dimensions of the tree.
@@ -1133,6 +1205,68 @@ mod tests {
                 assert_eq!(part.list(i), full.list(i), "particle {i}");
             } else {
                 assert_eq!(part.count(i), 0, "particle {i} was not queried");
+            }
+        }
+    }
+
+    /// A refitted tree is a valid tree of the moved particles: every
+    /// particle inside its leaf's box, every node's box the tight box of its
+    /// particles and its hmax their largest h (as a fresh build gives
+    /// them), and the lists from it are the brute-force lists of the moved
+    /// particles; the growth it reports is zero without motion.
+    #[test]
+    fn refit_tree_gives_the_lists_of_the_moved_particles() {
+        let mut u = uniform(99);
+        for dim in 1..=3 {
+            let n = 2000;
+            let mut pos: Vec<Vec3> = (0..n)
+                .map(|_| {
+                    let mut x = Vec3::zeros();
+                    for a in 0..dim {
+                        x[a] = u();
+                    }
+                    x
+                })
+                .collect();
+            let mut h: Vec<f64> = (0..n)
+                .map(|_| (0.5 + u()) * (8.0 / n as f64).powf(1.0 / dim as f64))
+                .collect();
+            let mut tree = Tree::build(&pos, &h, dim);
+            assert_eq!(tree.refit(&pos, &h), 0.0, "{dim}D: no motion, no growth");
+            // every particle moved by up to a few h, some a long way; h changed
+            for (k, (x, hh)) in pos.iter_mut().zip(h.iter_mut()).enumerate() {
+                let reach = if k % 50 == 0 { 20.0 } else { 2.0 };
+                for a in 0..dim {
+                    x[a] += reach * *hh * (u() - 0.5);
+                }
+                *hh *= 0.7 + 0.6 * u();
+            }
+            let growth = tree.refit(&pos, &h);
+            assert!(growth > 0.0, "{dim}D: the leaves grew");
+            for nd in &tree.nodes {
+                let slots = &tree.packed[nd.start as usize..nd.end as usize];
+                let (lo, hi, hmax) = node_box(slots);
+                assert_eq!((nd.lo, nd.hi, nd.hmax), (lo, hi, hmax), "{dim}D node box");
+                for (&i, p) in tree.perm[nd.start as usize..nd.end as usize]
+                    .iter()
+                    .zip(slots)
+                {
+                    let x = pos[i as usize];
+                    assert_eq!(p[..3], [x[0], x[1], x[2]], "{dim}D packed x");
+                    assert_eq!(p[3], h[i as usize], "{dim}D packed h");
+                    for a in 0..3 {
+                        assert!(nd.lo[a] <= x[a] && x[a] <= nd.hi[a], "{dim}D inside");
+                    }
+                }
+            }
+            let lists = neighbour_lists(&tree, &pos, &h, n, 2.0);
+            let brute = brute_force_lists(&pos, &h, n, 2.0);
+            assert!(lists.n_pairs() > 4 * n, "{dim}D: too few pairs to test");
+            assert!(lists == brute, "{dim}D: the refit tree's lists differ");
+            let mask: Vec<bool> = (0..n).map(|i| i % 3 == 0).collect();
+            let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.0);
+            for i in (0..n).step_by(3) {
+                assert_eq!(part.list(i), brute.list(i), "{dim}D masked {i}");
             }
         }
     }

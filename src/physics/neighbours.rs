@@ -26,7 +26,7 @@ use crate::kernel::{Kernel, KernelChoice};
 use crate::parallel::Split;
 use crate::particles::{Evolved, Vec3};
 use crate::timers::{Phase as T, Timers};
-use crate::tree::{neighbour_lists_masked, neighbour_lists_of, NeighbourList, Tree};
+use crate::tree::{neighbour_lists_of, NeighbourList, Tree};
 
 use super::PairGeom;
 
@@ -52,9 +52,6 @@ pub struct Scratch {
     h_ref: Vec<f64>,
     /// Number of list builds (diagnostic).
     pub builds: u64,
-    /// The lists are those of some particles only ([`build_due`]): the
-    /// next build makes them afresh.
-    partial: bool,
 }
 
 /// Ghosts, tree and neighbour lists for state `s`, left in `scratch`.
@@ -71,7 +68,6 @@ pub fn build(
     // the same answer on every rank: the first two terms are, and the
     // third is every rank's test of its share and-ed over the ranks
     let reuse = !boundaries.fresh_ghosts()
-        && !scratch.partial
         && scratch.share.as_ref().is_some_and(|sh| sh.n() == n)
         && all_ranks(within_skin(s, scratch));
     if reuse {
@@ -93,54 +89,6 @@ pub fn build(
     if !reuse {
         rebuild(kernel, dim, s, scratch);
     }
-}
-
-/// [`build`] for a substep of individual time steps (src/sim/block.rs, one
-/// rank) where only the particles with `due[i]` set need their lists: the
-/// lists of every particle while they are within the skin, else a fresh
-/// tree and the lists of the due particles only (a list build of every
-/// particle costs about 30 times the tree: 1.19 s against 0.039 s for
-/// 77,208 particles in 3D on one core), made afresh at every later
-/// substep until a build of every particle.
-pub fn build_due(
-    boundaries: &Boundaries,
-    kernel: &KernelChoice,
-    dim: usize,
-    s: &Evolved,
-    due: &[bool],
-    scratch: &mut Scratch,
-    timers: &mut Timers,
-) {
-    let n = s.len();
-    let reuse = !boundaries.fresh_ghosts()
-        && !scratch.partial
-        && scratch.share.as_ref().is_some_and(|sh| sh.n() == n)
-        && within_skin(s, scratch);
-    if reuse {
-        build(boundaries, kernel, dim, s, scratch, timers);
-        return;
-    }
-    timers.start(T::BuildTree);
-    boundaries.make_ghosts(&s.x, &s.v, &s.h, SKIN, &mut scratch.ghosts);
-    let g = &scratch.ghosts;
-    scratch.pos.clear();
-    scratch.pos.extend_from_slice(&s.x);
-    scratch.pos.extend_from_slice(&g.x);
-    scratch.h.clear();
-    scratch.h.extend_from_slice(&s.h);
-    scratch.h.extend_from_slice(&g.h);
-    scratch.nl = NeighbourList::default();
-    let tree = Tree::build(&scratch.pos, &scratch.h, dim);
-    scratch.nl = neighbour_lists_masked(
-        &tree,
-        &scratch.pos,
-        &scratch.h,
-        due,
-        (1.0 + SKIN) * kernel.support(),
-    );
-    scratch.share = Some(Split::even(n));
-    scratch.partial = true;
-    scratch.builds += 1;
 }
 
 /// Whether every particle of this rank's share has moved, plus grown in h,
@@ -193,7 +141,6 @@ fn rebuild(kernel: &KernelChoice, dim: usize, s: &Evolved, scratch: &mut Scratch
         Split::of(n, |i| counts[i])
     });
     scratch.share = Some(share);
-    scratch.partial = false;
     scratch.builds += 1;
 }
 

@@ -50,8 +50,8 @@ use rayon::prelude::*;
 use crate::config::{Individual, RunSpec};
 use crate::output::Output;
 use crate::particles::{Evolved, Particles};
-use crate::physics::active::{evaluate_due, Due};
-use crate::physics::{Consts, Evaluation, Neighbourhood, PhysicsConfig, Scratch};
+use crate::physics::active::{evaluate_due, Due, Lists};
+use crate::physics::{Consts, Evaluation, Neighbourhood, PhysicsConfig};
 use crate::sim::{consts, RunError, RunState};
 use crate::timers::{Phase as T, Timers};
 
@@ -89,20 +89,20 @@ fn all_due(
     c: Consts,
     t: f64,
     y: &Evolved,
-    scratch: &mut Scratch,
+    lists: &mut Lists,
     timers: &mut Timers,
 ) -> Result<Due, RunError> {
     timers.evaluations += 1;
     let all: Vec<u32> = (0..y.len() as u32).collect();
-    // (rho_pred unused: every particle sums its density)
+    // (no predicted density is asked for: every particle sums its density)
     Ok(evaluate_due(
         cfg,
         c,
         t,
         y,
-        &vec![1.0; y.len()],
+        |_| f64::NAN,
         &all,
-        scratch,
+        lists,
         timers,
     )?)
 }
@@ -144,7 +144,7 @@ fn top_step(
     start: &Due,
     t0: f64,
     limit: f64,
-    scratch: &mut Scratch,
+    lists: &mut Lists,
     timers: &mut Timers,
     counts: &mut Counts,
 ) -> Result<Top, RunError> {
@@ -171,7 +171,7 @@ fn top_step(
     // the limiter over the synchronised state, to a fixed point (each sweep
     // from the last one's levels: the same answer for any thread count)
     {
-        let nb = Neighbourhood::of(scratch, n, &cfg.kernel);
+        let nb = lists.neighbourhood(n, &cfg.kernel);
         loop {
             let next: Vec<u32> = (0..n)
                 .into_par_iter()
@@ -197,7 +197,6 @@ fn top_step(
         start.drho.clone(),
     );
     let mut work = y.clone();
-    let mut rho_pred = vec![0.0; n];
     let mut tick = 0u64;
     let (mut error, mut dt_min) = (0.0f64, f64::INFINITY);
     let real = |k: u64| top * (k as f64 / tf);
@@ -216,26 +215,29 @@ fn top_step(
         } else {
             t0 + real(tick)
         };
-        // the predicted state of every particle at t
+        // the predicted state of every particle at t (the density only of
+        // those the due sums read: `evaluate_due` asks for it)
         work.v
             .par_iter_mut()
             .zip(work.e.par_iter_mut())
             .zip(work.h.par_iter_mut())
-            .zip(rho_pred.par_iter_mut())
             .enumerate()
             .with_min_len(crate::fields::MIN_CHUNK)
-            .for_each(|(i, (((v, e), h), r))| {
+            .for_each(|(i, ((v, e), h))| {
                 let el = real(tick - begin[i]);
                 *v = v0[i] + a[i] * el;
                 *e = e0[i] + de[i] * el;
                 *h = h0[i] + dh[i] * el;
-                *r = rho0[i] * (drho[i] / rho0[i] * el).exp();
             });
+        let rho_pred = |i: usize| {
+            let el = real(tick - begin[i]);
+            rho0[i] * (drho[i] / rho0[i] * el).exp()
+        };
         let due: Vec<u32> = (0..n as u32)
             .filter(|&i| begin[i as usize] + len[i as usize] == tick)
             .collect();
         timers.evaluations += 1;
-        let ev = evaluate_due(cfg, c, t, &work, &rho_pred, &due, scratch, timers)?;
+        let ev = evaluate_due(cfg, c, t, &work, rho_pred, &due, lists, timers)?;
         timers.start(T::Step);
         // kick the due particles with the mean of their old and new rates
         for (k, &i) in due.iter().enumerate() {
@@ -247,7 +249,7 @@ fn top_step(
             e0[i] += (de[i] + ev.de[k]) * half;
             h0[i] += (dh[i] + ev.dh[k]) * half;
             error = error.max((ev.dv[k] - a[i]).norm() * tau * tau / (4.0 * h0[i]));
-            rho0[i] = ev.derived.rho[i];
+            rho0[i] = ev.rho[k];
             a[i] = ev.dv[k];
             de[i] = ev.de[k];
             dh[i] = ev.dh[k];
@@ -273,7 +275,7 @@ fn top_step(
         // the due particles' next levels: finer freely, one coarser where
         // the time is on that level's grid, never more than the limiter's
         // levels coarser than a neighbour
-        let nb = Neighbourhood::of(scratch, n, &cfg.kernel);
+        let nb = lists.neighbourhood(n, &cfg.kernel);
         let chosen: Vec<(u32, bool)> = due
             .par_iter()
             .zip(ev.dt.par_iter())
@@ -340,10 +342,10 @@ pub fn run(
 ) -> Result<crate::health::Ending, RunError> {
     let cfg = &spec.physics;
     let mut y = p.s.clone();
-    let mut scratch = Scratch::default();
+    let mut lists = Lists::default();
     let mut counts = Counts::default();
     // the rates of the starting state, as after a dump of an uninterrupted run
-    let mut start = all_due(cfg, consts(p), st.time, &y, &mut scratch, timers)?;
+    let mut start = all_due(cfg, consts(p), st.time, &y, &mut lists, timers)?;
     let _ = p.commit(&start.derived);
     let mut progress = crate::progress::Progress::new(spec.screen, spec.max_time, st.time, st.step);
     while st.time < spec.max_time * (1.0 - 1e-12) && st.step < spec.max_steps {
@@ -359,7 +361,7 @@ pub fn run(
             &start,
             st.time,
             t_next_dump - st.time,
-            &mut scratch,
+            &mut lists,
             timers,
             &mut counts,
         )?;
@@ -384,12 +386,12 @@ pub fn run(
         );
         if happened.reordered {
             y.clone_from(&p.s);
-            scratch = Scratch::default();
+            lists = Lists::default();
         }
         let due = crate::sim::Outputs::of(spec, st);
         start = if happened.stale || due.restart || due.plot || due.finished {
             // the rates of the synchronised state, as a restart from it sees them
-            let s = all_due(cfg, consts(p), st.time, &y, &mut scratch, timers)?;
+            let s = all_due(cfg, consts(p), st.time, &y, &mut lists, timers)?;
             let _ = p.commit(&s.derived);
             s
         } else {
@@ -399,8 +401,8 @@ pub fn run(
         // else's is dropped; the rates are then those of the reduced set
         if super::drop_hot(cfg, p, st, out, &start.diag) {
             y.clone_from(&p.s);
-            scratch = Scratch::default();
-            start = all_due(cfg, consts(p), st.time, &y, &mut scratch, timers)?;
+            lists = Lists::default();
+            start = all_due(cfg, consts(p), st.time, &y, &mut lists, timers)?;
             let _ = p.commit(&start.derived);
         }
         crate::health::check_step(spec, p, st, top.dt_min, &start.diag, out)?;

@@ -18,7 +18,7 @@ use common::riemann::Riemann;
 use common::runs::{edited_deck, inputs, run_deck, TempDir};
 use sphc::config::{spec_from_problem, RunSpec, ScreenMode};
 use sphc::particles::{Particles, Vec3};
-use sphc::physics::active::evaluate_due;
+use sphc::physics::active::{evaluate_due, Lists};
 use sphc::physics::{evaluate, Scratch};
 use sphc::timers::Timers;
 
@@ -73,16 +73,15 @@ fn all_due_is_the_global_evaluation(deck: &str, edits: &[(&str, &str)]) {
     )
     .unwrap_or_else(|e| panic!("{e}"));
     let all: Vec<u32> = (0..p.len() as u32).collect();
-    // the predicted densities are never read with every particle due
-    let junk = vec![f64::NAN; p.len()];
+    // no predicted density is asked for with every particle due
     let due = evaluate_due(
         &spec.physics,
         c,
         0.0,
         &p.s,
-        &junk,
+        |_| f64::NAN,
         &all,
-        &mut Scratch::default(),
+        &mut Lists::default(),
         &mut Timers::new(),
     )
     .unwrap_or_else(|e| panic!("{e}"));
