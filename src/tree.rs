@@ -54,6 +54,14 @@ pub const LEAF_SIZE: [usize; 3] = [12, 24, 48];
 /// box is below f64 resolution, so deeper cuts separate nothing.
 pub const MAX_DEPTH: usize = 60;
 
+/// A leaf with at least this many query particles of a masked build
+/// ([`neighbour_lists_masked`]) sorts its near leaves' particles once
+/// instead of each list (about 500–1000 candidates against 80 neighbours
+/// in 3D): below it the one sort costs more than the sorts it saves. The
+/// full builds keep one sort per list (their lists carry the skin, and
+/// `benches/neighbours.rs` measured them so).
+const UNION_MIN: usize = 8;
+
 /// Leaves per parallel work item in [`neighbour_lists`]; fixed, so the work
 /// split never depends on the thread count.
 const LEAVES_PER_TASK: usize = 32;
@@ -417,7 +425,10 @@ impl Tree {
     /// `id`: one tree walk for the whole leaf collects the leaves within
     /// reach of its box, then each particle scans those. Each list is
     /// sorted in `list` and appended, encoded ([`encode_list`]), to `flat`;
-    /// its (i, length, words) to `heads`.
+    /// its (i, length, words) to `heads`. A leaf with at least `union_min`
+    /// query particles sorts the near leaves' particles by index once
+    /// (in `cand`), and each of its lists is that scan filtered, already in
+    /// order: one sort of the leaf's candidates in place of one per list.
     #[allow(clippy::too_many_arguments)]
     fn leaf_lists<'a, Q: Query>(
         &'a self,
@@ -425,13 +436,13 @@ impl Tree {
         near: &mut Vec<&'a Node>,
         query: &Q,
         support: f64,
-        list: &mut Vec<u32>,
-        heads: &mut Vec<(u32, u32, u32)>,
-        flat: &mut Vec<u16>,
+        union_min: usize,
+        bufs: &mut LeafBufs,
     ) {
         let leaf = &self.nodes[id as usize];
         let members = &self.perm[leaf.start as usize..leaf.end as usize];
-        if !members.iter().any(|&i| query.has(i as usize)) {
+        let queried = members.iter().filter(|&&i| query.has(i as usize)).count();
+        if queried == 0 {
             return;
         }
         let half = 0.5 * support;
@@ -443,31 +454,114 @@ impl Tree {
             },
             |node| near.push(node),
         );
+        let LeafBufs {
+            list,
+            cand,
+            soa,
+            inside,
+            heads,
+            flat,
+        } = bufs;
+        let by_union = queried >= union_min;
+        if by_union {
+            // (index, slot) in one word: a sort of plain integers; then the
+            // candidates' (x, y, z, h, index) in that order, column by
+            // column, so each particle's test is one loop without branches
+            cand.clear();
+            for node in near.iter() {
+                for slot in node.start..node.end {
+                    cand.push(u64::from(self.perm[slot as usize]) << 32 | u64::from(slot));
+                }
+            }
+            cand.sort_unstable();
+            soa.clear();
+            for &c in cand.iter() {
+                let p = &self.packed[(c & u64::from(u32::MAX)) as usize];
+                soa.x.push(p[0]);
+                soa.y.push(p[1]);
+                soa.z.push(p[2]);
+                soa.h.push(p[3]);
+                soa.j.push((c >> 32) as u32);
+            }
+            inside.resize(cand.len(), false);
+        }
         for s in leaf.start as usize..leaf.end as usize {
             let i = self.perm[s];
             if !query.has(i as usize) {
                 continue;
             }
             let [x, y, z, hi] = self.packed[s];
-            let xa = [x, y, z];
             list.clear();
-            for node in near.iter() {
-                let reach = half * (hi + node.hmax);
-                if node.dist2(&xa) >= reach * reach {
-                    continue;
+            if by_union {
+                for ((((t, &cx), &cy), &cz), &ch) in inside
+                    .iter_mut()
+                    .zip(&soa.x)
+                    .zip(&soa.y)
+                    .zip(&soa.z)
+                    .zip(&soa.h)
+                {
+                    *t = pair_within(x - cx, y - cy, z - cz, hi, ch, support);
                 }
-                let range = node.start as usize..node.end as usize;
-                for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
-                    if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
-                        list.push(j);
+                list.extend(
+                    inside
+                        .iter()
+                        .zip(&soa.j)
+                        .filter(|&(&t, &j)| t && j != i)
+                        .map(|(_, &j)| j),
+                );
+            } else {
+                let xa = [x, y, z];
+                for node in near.iter() {
+                    let reach = half * (hi + node.hmax);
+                    if node.dist2(&xa) >= reach * reach {
+                        continue;
+                    }
+                    let range = node.start as usize..node.end as usize;
+                    for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
+                        if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
+                            list.push(j);
+                        }
                     }
                 }
+                list.sort_unstable();
             }
-            list.sort_unstable();
             let before = flat.len();
             encode_list(list, flat);
             heads.push((i, list.len() as u32, (flat.len() - before) as u32));
         }
+    }
+}
+
+/// The working buffers of one work item of [`lists_with`]: a list, the
+/// candidates of a leaf (index << 32 | slot) and their columns, the pair
+/// tests of one particle, the heads and encoded lists.
+#[derive(Default)]
+struct LeafBufs {
+    list: Vec<u32>,
+    cand: Vec<u64>,
+    soa: Columns,
+    inside: Vec<bool>,
+    heads: Vec<(u32, u32, u32)>,
+    flat: Vec<u16>,
+}
+
+/// Candidates as columns: positions, smoothing lengths, indices.
+#[derive(Default)]
+struct Columns {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    h: Vec<f64>,
+    j: Vec<u32>,
+}
+
+impl Columns {
+    fn clear(&mut self) {
+        self.x.clear();
+        self.y.clear();
+        self.z.clear();
+        self.h.clear();
+        self.j.clear();
     }
 }
 
@@ -1059,7 +1153,7 @@ pub fn neighbour_lists_of(
     debug_assert!(query.end <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
     debug_assert_eq!(h.len(), tree.len());
-    lists_with(tree, &query, query.start, query.len(), support)
+    lists_with(tree, &query, query.start, query.len(), support, usize::MAX)
 }
 
 /// The particles a list build queries: a range (the reals, an MPI rank's
@@ -1097,7 +1191,7 @@ pub fn neighbour_lists_masked(
     debug_assert!(mask.len() <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
     debug_assert_eq!(h.len(), tree.len());
-    lists_with(tree, &Mask(mask), 0, mask.len(), support)
+    lists_with(tree, &Mask(mask), 0, mask.len(), support, UNION_MIN)
 }
 
 /// The lists of the particles `query` holds among `first..first + n`.
@@ -1107,23 +1201,20 @@ fn lists_with<Q: Query>(
     first: usize,
     n: usize,
     support: f64,
+    union_min: usize,
 ) -> NeighbourList {
     let groups: Vec<TaskLists> = tree
         .leaves
         .par_chunks(LEAVES_PER_TASK)
         .map(|ids| {
-            let mut heads = Vec::new();
-            let mut flat = Vec::new();
+            let mut bufs = LeafBufs::default();
             let mut near = Vec::new();
-            let mut list = Vec::new();
             for &id in ids {
-                tree.leaf_lists(
-                    id, &mut near, query, support, &mut list, &mut heads, &mut flat,
-                );
+                tree.leaf_lists(id, &mut near, query, support, union_min, &mut bufs);
             }
             // the growth slack goes before the next blocks are built
-            flat.shrink_to_fit();
-            (heads, flat)
+            bufs.flat.shrink_to_fit();
+            (bufs.heads, bufs.flat)
         })
         .collect();
     debug_assert!(
