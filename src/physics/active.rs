@@ -55,8 +55,8 @@ pub struct Lists {
     due: Scratch,
     /// The tree over `due`'s entries, refitted from substep to substep.
     tree: Option<Tree>,
-    /// The ghosts' sources when the tree was built (a refit needs the same
-    /// entries).
+    /// The ghosts' sources when the tree was built: other ghosts are built
+    /// afresh (a refit of other entries would hold, but loosely).
     tree_src: Vec<u32>,
     /// The last evaluation used `full`.
     last_full: bool,
