@@ -130,6 +130,86 @@ fn all_due_evaluation_is_the_global_one_1d_2d_3d() {
     );
 }
 
+/// Some particles due: each gets exactly (bit for bit) the rates, density
+/// and step an evaluation of every particle gives it, when the others bring
+/// the densities that evaluation summed — at a first substep (a fresh tree)
+/// and a second (the tree refitted). The due lists in exact reach, the
+/// refitted tree and the EOS of only the particles the due sums read
+/// therefore change nothing; a neighbour whose EOS were skipped would bring
+/// a zero pressure and sound speed.
+fn some_due_get_the_rates_of_all_due(deck: &str, edits: &[(&str, &str)]) {
+    let (spec, mut p) = state(&edited_deck(deck, edits), deck);
+    for (i, v) in p.s.v.iter_mut().enumerate() {
+        let k = i as f64;
+        *v = Vec3::new(3e4 * (0.37 * k).sin(), 2e4 * (0.11 * k).cos(), 0.0);
+        if spec.physics.dim() == 3 {
+            v.z = 1e4 * (0.05 * k).sin();
+        }
+        if spec.physics.dim() < 2 {
+            v.y = 0.0;
+        }
+    }
+    let c = sphc::sim::consts(&p);
+    let n = p.len();
+    let mut lists = Lists::default();
+    let all: Vec<u32> = (0..n as u32).collect();
+    let full = evaluate_due(
+        &spec.physics,
+        c,
+        0.0,
+        &p.s,
+        |_| f64::NAN,
+        &all,
+        &mut lists,
+        &mut Timers::new(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    // scattered particles (leaves with few due) and a block of them (leaves
+    // with many: the lists made from a leaf's sorted candidates)
+    let block = n / 3..n / 3 + n / 10;
+    let due: Vec<u32> = (0..n as u32)
+        .filter(|&i| i % 7 == 0 || block.contains(&(i as usize)))
+        .collect();
+    assert!(due.len() < n / 2, "{deck}: some particles are not due");
+    for substep in ["first", "second"] {
+        let part = evaluate_due(
+            &spec.physics,
+            c,
+            0.0,
+            &p.s,
+            |i| full.derived.rho[i],
+            &due,
+            &mut lists,
+            &mut Timers::new(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        assert!(part.derived.rho.is_empty(), "{deck}: no fields of all");
+        let pick = |v: &[f64]| bits(&due.iter().map(|&i| v[i as usize]).collect::<Vec<_>>());
+        let pick3 = |v: &[Vec3]| bits3(&due.iter().map(|&i| v[i as usize]).collect::<Vec<_>>());
+        let what = format!("{deck}, {substep} substep");
+        assert_eq!(bits(&part.rho), pick(&full.rho), "{what}: density");
+        assert_eq!(bits3(&part.dv), pick3(&full.dv), "{what}: dv/dt");
+        assert_eq!(bits(&part.de), pick(&full.de), "{what}: de/dt");
+        assert_eq!(bits(&part.dh), pick(&full.dh), "{what}: dh/dt");
+        assert_eq!(bits(&part.drho), pick(&full.drho), "{what}: drho/dt");
+        assert_eq!(bits(&part.dt), pick(&full.dt), "{what}: step limit");
+    }
+    assert!(
+        lists.refits >= 1 && lists.tree_builds == 1,
+        "{deck}: one tree built, then refitted"
+    );
+}
+
+#[test]
+fn some_due_get_the_rates_of_all_due_1d_2d_3d() {
+    some_due_get_the_rates_of_all_due("shock.inp", &[]);
+    some_due_get_the_rates_of_all_due("sod2d.inp", &[]);
+    some_due_get_the_rates_of_all_due(
+        "sedov3d.inp",
+        &[("do_shell 0.02 0.24", "do_shell 0.02 0.08")],
+    );
+}
+
 // ---- the shock tube against the exact Riemann solution ------------------
 
 /// shock.inp's RKF error control line, replaced by the option.
