@@ -54,6 +54,14 @@ pub const LEAF_SIZE: [usize; 3] = [12, 24, 48];
 /// box is below f64 resolution, so deeper cuts separate nothing.
 pub const MAX_DEPTH: usize = 60;
 
+/// A leaf with at least this many query particles of a masked build
+/// ([`neighbour_lists_masked`]) sorts its near leaves' particles once
+/// instead of each list (about 500–1000 candidates against 80 neighbours
+/// in 3D): below it the one sort costs more than the sorts it saves. The
+/// full builds keep one sort per list (their lists carry the skin, and
+/// `benches/neighbours.rs` measured them so).
+const UNION_MIN: usize = 8;
+
 /// Leaves per parallel work item in [`neighbour_lists`]; fixed, so the work
 /// split never depends on the thread count.
 const LEAVES_PER_TASK: usize = 32;
@@ -117,6 +125,12 @@ impl Node {
 }
 
 impl Node {
+    /// The largest side of the box along the active axes.
+    #[inline]
+    fn side(&self, dim: usize) -> f64 {
+        (0..dim).fold(0.0f64, |m, a| m.max(self.hi[a] - self.lo[a]))
+    }
+
     /// Squared gap between two boxes (0 if they overlap).
     #[inline]
     fn box_dist2(&self, other: &Node) -> f64 {
@@ -146,6 +160,9 @@ pub struct Tree {
     packed: Vec<[f64; 4]>,
     /// Leaf node ids in slot (Morton) order.
     leaves: Vec<u32>,
+    /// Each leaf's largest box side when the tree was built (the measure
+    /// of [`Tree::refit`]'s growth).
+    side0: Vec<f64>,
 }
 
 impl Tree {
@@ -177,6 +194,7 @@ impl Tree {
                 perm,
                 packed,
                 leaves: Vec::new(),
+                side0: Vec::new(),
             };
         }
         let (nodes, perm, packed) = build_nodes(dim, packed, perm, parallel_split);
@@ -184,13 +202,75 @@ impl Tree {
             .filter(|&id| nodes[id as usize].n_child == 0)
             .collect();
         leaves.sort_unstable_by_key(|&id| nodes[id as usize].start);
+        let side0 = leaves
+            .iter()
+            .map(|&id| nodes[id as usize].side(dim))
+            .collect();
         Tree {
             dim,
             nodes,
             perm,
             packed,
             leaves,
+            side0,
         }
+    }
+
+    /// Refit the tree to moved particles (the same entries, `pos` and `h`
+    /// of every one): each node keeps its particles, its box and hmax are
+    /// recomputed bottom-up — a leaf's from its particles, a parent's from
+    /// its children — so every box is again the tight box of its particles
+    /// and every query gives the lists of the moved particles exactly (the
+    /// prune needs boxes that hold their particles, not boxes cut at the
+    /// centres). O(N), without the partition of a build; the boxes may
+    /// overlap more than a build's, which costs the queries time only.
+    /// Returns the largest growth of a leaf's largest box side since the
+    /// build, in units of the leaf's hmax: the caller's measure of when a
+    /// rebuild pays.
+    pub fn refit(&mut self, pos: &[Vec3], h: &[f64]) -> f64 {
+        debug_assert_eq!(pos.len(), self.len());
+        debug_assert_eq!(h.len(), self.len());
+        self.packed
+            .par_iter_mut()
+            .zip(self.perm.par_iter())
+            .with_min_len(PARTITION_CHUNK)
+            .for_each(|(p, &i)| {
+                let (x, hh) = (pos[i as usize], h[i as usize]);
+                *p = [x[0], x[1], x[2], hh];
+            });
+        let packed = &self.packed;
+        let nodes = &self.nodes;
+        let boxes: Vec<NodeBox> = self
+            .leaves
+            .par_iter()
+            .with_min_len(LEAVES_PER_TASK)
+            .map(|&id| {
+                let nd = &nodes[id as usize];
+                node_box(&packed[nd.start as usize..nd.end as usize])
+            })
+            .collect();
+        let mut growth = 0.0f64;
+        for ((&id, (lo, hi, hmax)), &side0) in self.leaves.iter().zip(boxes).zip(&self.side0) {
+            let nd = &mut self.nodes[id as usize];
+            (nd.lo, nd.hi, nd.hmax) = (lo, hi, hmax);
+            growth = growth.max((nd.side(self.dim) - side0) / hmax);
+        }
+        // children come after their parent (both builds number them so)
+        for id in (0..self.nodes.len()).rev() {
+            let nd = &self.nodes[id];
+            if nd.n_child == 0 {
+                continue;
+            }
+            debug_assert!(nd.first_child as usize > id);
+            let kids = nd.first_child as usize..(nd.first_child + nd.n_child) as usize;
+            let merged = self.nodes[kids]
+                .iter()
+                .map(|k| (k.lo, k.hi, k.hmax))
+                .fold(empty_box(), merge_box);
+            let nd = &mut self.nodes[id];
+            (nd.lo, nd.hi, nd.hmax) = merged;
+        }
+        growth
     }
 
     /// Active dimensions of the tree.
@@ -345,7 +425,10 @@ impl Tree {
     /// `id`: one tree walk for the whole leaf collects the leaves within
     /// reach of its box, then each particle scans those. Each list is
     /// sorted in `list` and appended, encoded ([`encode_list`]), to `flat`;
-    /// its (i, length, words) to `heads`.
+    /// its (i, length, words) to `heads`. A leaf with at least `union_min`
+    /// query particles sorts the near leaves' particles by index once
+    /// (in `cand`), and each of its lists is that scan filtered, already in
+    /// order: one sort of the leaf's candidates in place of one per list.
     #[allow(clippy::too_many_arguments)]
     fn leaf_lists<'a, Q: Query>(
         &'a self,
@@ -353,13 +436,13 @@ impl Tree {
         near: &mut Vec<&'a Node>,
         query: &Q,
         support: f64,
-        list: &mut Vec<u32>,
-        heads: &mut Vec<(u32, u32, u32)>,
-        flat: &mut Vec<u16>,
+        union_min: usize,
+        bufs: &mut LeafBufs,
     ) {
         let leaf = &self.nodes[id as usize];
         let members = &self.perm[leaf.start as usize..leaf.end as usize];
-        if !members.iter().any(|&i| query.has(i as usize)) {
+        let queried = members.iter().filter(|&&i| query.has(i as usize)).count();
+        if queried == 0 {
             return;
         }
         let half = 0.5 * support;
@@ -371,31 +454,114 @@ impl Tree {
             },
             |node| near.push(node),
         );
+        let LeafBufs {
+            list,
+            cand,
+            soa,
+            inside,
+            heads,
+            flat,
+        } = bufs;
+        let by_union = queried >= union_min;
+        if by_union {
+            // (index, slot) in one word: a sort of plain integers; then the
+            // candidates' (x, y, z, h, index) in that order, column by
+            // column, so each particle's test is one loop without branches
+            cand.clear();
+            for node in near.iter() {
+                for slot in node.start..node.end {
+                    cand.push(u64::from(self.perm[slot as usize]) << 32 | u64::from(slot));
+                }
+            }
+            cand.sort_unstable();
+            soa.clear();
+            for &c in cand.iter() {
+                let p = &self.packed[(c & u64::from(u32::MAX)) as usize];
+                soa.x.push(p[0]);
+                soa.y.push(p[1]);
+                soa.z.push(p[2]);
+                soa.h.push(p[3]);
+                soa.j.push((c >> 32) as u32);
+            }
+            inside.resize(cand.len(), false);
+        }
         for s in leaf.start as usize..leaf.end as usize {
             let i = self.perm[s];
             if !query.has(i as usize) {
                 continue;
             }
             let [x, y, z, hi] = self.packed[s];
-            let xa = [x, y, z];
             list.clear();
-            for node in near.iter() {
-                let reach = half * (hi + node.hmax);
-                if node.dist2(&xa) >= reach * reach {
-                    continue;
+            if by_union {
+                for ((((t, &cx), &cy), &cz), &ch) in inside
+                    .iter_mut()
+                    .zip(&soa.x)
+                    .zip(&soa.y)
+                    .zip(&soa.z)
+                    .zip(&soa.h)
+                {
+                    *t = pair_within(x - cx, y - cy, z - cz, hi, ch, support);
                 }
-                let range = node.start as usize..node.end as usize;
-                for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
-                    if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
-                        list.push(j);
+                list.extend(
+                    inside
+                        .iter()
+                        .zip(&soa.j)
+                        .filter(|&(&t, &j)| t && j != i)
+                        .map(|(_, &j)| j),
+                );
+            } else {
+                let xa = [x, y, z];
+                for node in near.iter() {
+                    let reach = half * (hi + node.hmax);
+                    if node.dist2(&xa) >= reach * reach {
+                        continue;
+                    }
+                    let range = node.start as usize..node.end as usize;
+                    for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
+                        if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
+                            list.push(j);
+                        }
                     }
                 }
+                list.sort_unstable();
             }
-            list.sort_unstable();
             let before = flat.len();
             encode_list(list, flat);
             heads.push((i, list.len() as u32, (flat.len() - before) as u32));
         }
+    }
+}
+
+/// The working buffers of one work item of [`lists_with`]: a list, the
+/// candidates of a leaf (index << 32 | slot) and their columns, the pair
+/// tests of one particle, the heads and encoded lists.
+#[derive(Default)]
+struct LeafBufs {
+    list: Vec<u32>,
+    cand: Vec<u64>,
+    soa: Columns,
+    inside: Vec<bool>,
+    heads: Vec<(u32, u32, u32)>,
+    flat: Vec<u16>,
+}
+
+/// Candidates as columns: positions, smoothing lengths, indices.
+#[derive(Default)]
+struct Columns {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    h: Vec<f64>,
+    j: Vec<u32>,
+}
+
+impl Columns {
+    fn clear(&mut self) {
+        self.x.clear();
+        self.y.clear();
+        self.z.clear();
+        self.h.clear();
+        self.j.clear();
     }
 }
 
@@ -987,7 +1153,7 @@ pub fn neighbour_lists_of(
     debug_assert!(query.end <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
     debug_assert_eq!(h.len(), tree.len());
-    lists_with(tree, &query, query.start, query.len(), support)
+    lists_with(tree, &query, query.start, query.len(), support, usize::MAX)
 }
 
 /// The particles a list build queries: a range (the reals, an MPI rank's
@@ -1025,7 +1191,7 @@ pub fn neighbour_lists_masked(
     debug_assert!(mask.len() <= pos.len());
     debug_assert_eq!(pos.len(), tree.len());
     debug_assert_eq!(h.len(), tree.len());
-    lists_with(tree, &Mask(mask), 0, mask.len(), support)
+    lists_with(tree, &Mask(mask), 0, mask.len(), support, UNION_MIN)
 }
 
 /// The lists of the particles `query` holds among `first..first + n`.
@@ -1035,23 +1201,20 @@ fn lists_with<Q: Query>(
     first: usize,
     n: usize,
     support: f64,
+    union_min: usize,
 ) -> NeighbourList {
     let groups: Vec<TaskLists> = tree
         .leaves
         .par_chunks(LEAVES_PER_TASK)
         .map(|ids| {
-            let mut heads = Vec::new();
-            let mut flat = Vec::new();
+            let mut bufs = LeafBufs::default();
             let mut near = Vec::new();
-            let mut list = Vec::new();
             for &id in ids {
-                tree.leaf_lists(
-                    id, &mut near, query, support, &mut list, &mut heads, &mut flat,
-                );
+                tree.leaf_lists(id, &mut near, query, support, union_min, &mut bufs);
             }
             // the growth slack goes before the next blocks are built
-            flat.shrink_to_fit();
-            (heads, flat)
+            bufs.flat.shrink_to_fit();
+            (bufs.heads, bufs.flat)
         })
         .collect();
     debug_assert!(
@@ -1133,6 +1296,68 @@ mod tests {
                 assert_eq!(part.list(i), full.list(i), "particle {i}");
             } else {
                 assert_eq!(part.count(i), 0, "particle {i} was not queried");
+            }
+        }
+    }
+
+    /// A refitted tree is a valid tree of the moved particles: every
+    /// particle inside its leaf's box, every node's box the tight box of its
+    /// particles and its hmax their largest h (as a fresh build gives
+    /// them), and the lists from it are the brute-force lists of the moved
+    /// particles; the growth it reports is zero without motion.
+    #[test]
+    fn refit_tree_gives_the_lists_of_the_moved_particles() {
+        let mut u = uniform(99);
+        for dim in 1..=3 {
+            let n = 2000;
+            let mut pos: Vec<Vec3> = (0..n)
+                .map(|_| {
+                    let mut x = Vec3::zeros();
+                    for a in 0..dim {
+                        x[a] = u();
+                    }
+                    x
+                })
+                .collect();
+            let mut h: Vec<f64> = (0..n)
+                .map(|_| (0.5 + u()) * (8.0 / n as f64).powf(1.0 / dim as f64))
+                .collect();
+            let mut tree = Tree::build(&pos, &h, dim);
+            assert_eq!(tree.refit(&pos, &h), 0.0, "{dim}D: no motion, no growth");
+            // every particle moved by up to a few h, some a long way; h changed
+            for (k, (x, hh)) in pos.iter_mut().zip(h.iter_mut()).enumerate() {
+                let reach = if k % 50 == 0 { 20.0 } else { 2.0 };
+                for a in 0..dim {
+                    x[a] += reach * *hh * (u() - 0.5);
+                }
+                *hh *= 0.7 + 0.6 * u();
+            }
+            let growth = tree.refit(&pos, &h);
+            assert!(growth > 0.0, "{dim}D: the leaves grew");
+            for nd in &tree.nodes {
+                let slots = &tree.packed[nd.start as usize..nd.end as usize];
+                let (lo, hi, hmax) = node_box(slots);
+                assert_eq!((nd.lo, nd.hi, nd.hmax), (lo, hi, hmax), "{dim}D node box");
+                for (&i, p) in tree.perm[nd.start as usize..nd.end as usize]
+                    .iter()
+                    .zip(slots)
+                {
+                    let x = pos[i as usize];
+                    assert_eq!(p[..3], [x[0], x[1], x[2]], "{dim}D packed x");
+                    assert_eq!(p[3], h[i as usize], "{dim}D packed h");
+                    for a in 0..3 {
+                        assert!(nd.lo[a] <= x[a] && x[a] <= nd.hi[a], "{dim}D inside");
+                    }
+                }
+            }
+            let lists = neighbour_lists(&tree, &pos, &h, n, 2.0);
+            let brute = brute_force_lists(&pos, &h, n, 2.0);
+            assert!(lists.n_pairs() > 4 * n, "{dim}D: too few pairs to test");
+            assert!(lists == brute, "{dim}D: the refit tree's lists differ");
+            let mask: Vec<bool> = (0..n).map(|i| i % 3 == 0).collect();
+            let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.0);
+            for i in (0..n).step_by(3) {
+                assert_eq!(part.list(i), brute.list(i), "{dim}D masked {i}");
             }
         }
     }
