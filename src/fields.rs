@@ -395,7 +395,9 @@ macro_rules! particle_store {
                 out: &mut $E,
                 range: std::ops::Range<usize>,
             ) {
-                $( $crate::fields::combine_field(&y.$e, dt, terms, |t| &sel(t).$er, &mut out.$e, range.clone()); )*
+                // each term's rates found once, not per particle and field
+                let terms: Vec<(f64, &$R)> = terms.iter().map(|(c, t)| (*c, sel(t))).collect();
+                $( $crate::fields::combine_field(&y.$e, dt, &terms, |r| &r.$er, &mut out.$e, range.clone()); )*
             }
             /// The step-error norm (largest over particles and fields) of the
             /// error combination `dt Σ e_k r_k`; `cs` scales velocities and
@@ -409,6 +411,8 @@ macro_rules! particle_store {
                 range: std::ops::Range<usize>,
             ) -> f64 {
                 use rayon::prelude::*;
+                // each term's rates found once, not per particle and field
+                let terms: Vec<(f64, &$R)> = terms.iter().map(|(c, t)| (*c, sel(t))).collect();
                 range
                     .into_par_iter()
                     .with_min_len($crate::fields::MIN_CHUNK)
@@ -418,8 +422,8 @@ macro_rules! particle_store {
                         $(
                             if !y.$e.is_empty() {
                                 let mut d = <$et>::default();
-                                for (c, r) in terms {
-                                    d += sel(r).$er[i] * *c;
+                                for (c, r) in &terms {
+                                    d += r.$er[i] * *c;
                                 }
                                 let f: fn(&$E, usize, f64, f64, $et) -> f64 = $eerr;
                                 err = err.max(f(y, i, cs[i], dt, d));
@@ -706,17 +710,118 @@ pub fn combine_field<T, R: Sync>(
     if base.is_empty() {
         return;
     }
-    let start = range.start;
-    out[range]
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(MIN_CHUNK)
-        .for_each(|(k, o)| {
-            let i = start + k;
-            let mut acc = base[i];
-            for (c, r) in terms {
-                acc += sel(r)[i] * (dt * c);
+    // each term's factor dt·c and its rates of `range`, found once (the
+    // same products, added in the same order, as term by term per particle)
+    let rs: Vec<(f64, &[T])> = terms
+        .iter()
+        .map(|(c, r)| (dt * c, &sel(r)[range.clone()]))
+        .collect();
+    let (out, base) = (&mut out[range.clone()], &base[range]);
+    let chunks = out
+        .par_chunks_mut(MIN_CHUNK)
+        .zip(base.par_chunks(MIN_CHUNK))
+        .enumerate();
+    match rs.as_slice() {
+        [(c1, r1)] => chunks.for_each(|(b, (o, y))| {
+            let k0 = b * MIN_CHUNK;
+            for (k, (o, &y)) in o.iter_mut().zip(y).enumerate() {
+                let mut acc = y;
+                acc += r1[k0 + k] * *c1;
+                *o = acc;
             }
-            *o = acc;
-        });
+        }),
+        [(c1, r1), (c2, r2)] => chunks.for_each(|(b, (o, y))| {
+            let k0 = b * MIN_CHUNK;
+            let (r1, r2) = (&r1[k0..k0 + o.len()], &r2[k0..k0 + o.len()]);
+            for (k, (o, &y)) in o.iter_mut().zip(y).enumerate() {
+                let mut acc = y;
+                acc += r1[k] * *c1;
+                acc += r2[k] * *c2;
+                *o = acc;
+            }
+        }),
+        [(c1, r1), (c2, r2), (c3, r3)] => chunks.for_each(|(b, (o, y))| {
+            let k0 = b * MIN_CHUNK;
+            let n = o.len();
+            let (r1, r2, r3) = (&r1[k0..k0 + n], &r2[k0..k0 + n], &r3[k0..k0 + n]);
+            for (k, (o, &y)) in o.iter_mut().zip(y).enumerate() {
+                let mut acc = y;
+                acc += r1[k] * *c1;
+                acc += r2[k] * *c2;
+                acc += r3[k] * *c3;
+                *o = acc;
+            }
+        }),
+        _ => chunks.for_each(|(b, (o, y))| {
+            let k0 = b * MIN_CHUNK;
+            for (k, (o, &y)) in o.iter_mut().zip(y).enumerate() {
+                let mut acc = y;
+                for (c, r) in &rs {
+                    acc += r[k0 + k] * *c;
+                }
+                *o = acc;
+            }
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rates of a term that is its rates.
+    #[allow(clippy::ptr_arg)] // the selector's type is `combine_field`'s
+    fn itself(r: &Vec<f64>) -> &Vec<f64> {
+        r
+    }
+
+    /// Particles enough for several chunks of MIN_CHUNK and a ragged end.
+    const N: usize = 3 * MIN_CHUNK + 17;
+
+    /// `y + dt Σ c_k r_k` of one particle as its definition reads: each
+    /// product dt·c_k times the rate, added to y in the terms' order.
+    fn by_definition(y: f64, dt: f64, terms: &[(f64, &Vec<f64>)], i: usize) -> f64 {
+        let mut acc = y;
+        for (c, r) in terms {
+            acc += r[i] * (dt * c);
+        }
+        acc
+    }
+
+    /// The combination of every count of terms (the unrolled paths of one,
+    /// two and three terms and the general one) is bit for bit the sum by
+    /// definition, on the particles of the range only, for any pool size.
+    #[test]
+    fn combination_is_the_sum_in_the_terms_order() {
+        // values whose sums round differently in another order
+        let val = |s: usize, i: usize| {
+            ((i * 7919 + s * 104_729) % 1000) as f64 * 1.1e-3 + 1e-9 * s as f64
+        };
+        let y: Vec<f64> = (0..N).map(|i| 1.0 + val(0, i)).collect();
+        let rates: Vec<Vec<f64>> = (1..=4)
+            .map(|s| (0..N).map(|i| val(s, i) - 0.5).collect())
+            .collect();
+        let weights = [0.25, -1.0 / 3.0, 2.0 / 7.0, 0.1];
+        let dt = 0.37;
+        let range = 5..N - 3;
+        for k in 1..=4 {
+            let terms: Vec<(f64, &Vec<f64>)> = (0..k).map(|j| (weights[j], &rates[j])).collect();
+            for threads in [1, 3] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let mut out = vec![-7.0; N];
+                pool.install(|| combine_field(&y, dt, &terms, itself, &mut out, range.clone()));
+                for i in 0..N {
+                    let want = if range.contains(&i) {
+                        by_definition(y[i], dt, &terms, i)
+                    } else {
+                        -7.0
+                    };
+                    assert_eq!(out[i].to_bits(), want.to_bits(), "{k} terms, particle {i}");
+                }
+            }
+        }
+    }
 }

@@ -147,20 +147,20 @@ impl Family for Hydro {
                 a * xi[q]
             }
         };
-        (0..nb.len())
-            .map(|j| {
-                let q = nb.source(j);
-                let st = ctx.state(j);
-                Side::new(
-                    c.m[q],
-                    st.rho,
-                    st.p,
-                    st.cs,
-                    nb.velocity(s, j),
-                    if balsara.is_empty() { 1.0 } else { balsara[q] } * alpha(q),
-                )
-            })
-            .collect()
+        let factor = |q: usize| if balsara.is_empty() { 1.0 } else { balsara[q] } * alpha(q);
+        let d = ctx.d;
+        // the reals their own state (what `Ctx::state` gives a real), then
+        // the ghosts as their boundaries give them
+        let mut sides = Vec::with_capacity(nb.len());
+        sides.extend(
+            (0..nb.n).map(|q| Side::new(c.m[q], d.rho[q], d.p[q], d.cs[q], s.v[q], factor(q))),
+        );
+        sides.extend((nb.n..nb.len()).map(|j| {
+            let q = nb.source(j);
+            let st = ctx.state(j);
+            Side::new(c.m[q], st.rho, st.p, st.cs, nb.velocity(s, j), factor(q))
+        }));
+        sides
     }
 
     #[inline(always)]
