@@ -32,6 +32,8 @@ use crate::particles::{Derived, Evolved, Vec3};
 use crate::timers::{Phase as T, Timers};
 use crate::tree::{neighbour_lists_masked, NeighbourList, Tree};
 
+use super::family::Family;
+use super::hydro::pair::Side;
 use super::{
     equation_of_state, family, neighbours, pair_ctx, Consts, Neighbourhood, PhysicsConfig,
     PhysicsError, Scratch, StageDiag, MIN_CHUNK, SKIN,
@@ -63,6 +65,9 @@ pub struct Lists {
     /// The substeps' density and EOS fields of every particle; only those
     /// of the particles the due sums read are current.
     derived: Derived,
+    /// The substeps' hydro sides of every entry; only those of the
+    /// entries the due sums read are current.
+    sides: Vec<Side>,
     /// Scratch flags of the particles (all false between uses).
     flag: Vec<bool>,
     /// Tree builds and refits of the substeps (diagnostics).
@@ -266,10 +271,20 @@ pub fn evaluate_due(
         d
     };
     timers.start(T::Hydro);
-    let rows = {
-        let sc = if all { &lists.full } else { &lists.due };
-        let ctx = pair_ctx(cfg, c, s, &d, sc);
-        family::force_pass_of(&cfg.hydro, &ctx, due)
+    let rows = if all {
+        let ctx = pair_ctx(cfg, c, s, &d, &lists.full);
+        family::force_pass_of(&cfg.hydro, &ctx, &cfg.hydro.sides(&ctx), due)
+    } else {
+        // the sides of the entries the due sums read: the particles `read`
+        // and the ghosts (whose sources are among them when they are read)
+        let ctx = pair_ctx(cfg, c, s, &d, &lists.due);
+        let entries = ctx.nb.len();
+        let sides = &mut lists.sides;
+        sides.resize(entries, Side::new(0.0, 1.0, 0.0, 0.0, Vec3::zeros(), 1.0));
+        cfg.hydro.sides_of(&ctx, &read, sides);
+        let ghosts: Vec<u32> = (n as u32..entries as u32).collect();
+        cfg.hydro.sides_of(&ctx, &ghosts, sides);
+        family::force_pass_of(&cfg.hydro, &ctx, sides, due)
     };
     timers.start(T::Compute);
     let mut out = Due {

@@ -265,13 +265,13 @@ pub fn force_pass<F: Family>(fam: &F, ctx: &Ctx) -> Rows {
 /// The fused loop of [`force_pass`] for the real particles `due` only (in
 /// that order; one rank): `rows[k]` is the row of particle `due[k]`, the
 /// same terms in the same order as [`force_pass`] gives it (individual
-/// time steps, src/sim/block.rs).
-pub fn force_pass_of<F: Family>(fam: &F, ctx: &Ctx, due: &[u32]) -> Vec<Row> {
-    let sides = fam.sides(ctx);
+/// time steps, src/sim/block.rs). `sides` holds the entries' sides, of
+/// those the due sums read at least.
+pub fn force_pass_of<F: Family>(fam: &F, ctx: &Ctx, sides: &[F::Side], due: &[u32]) -> Vec<Row> {
     due.par_iter()
         .with_min_len(MIN_CHUNK)
         .map_init(Buffers::default, |buf, &i| {
-            row_of(fam, ctx, &sides, i as usize, buf)
+            row_of(fam, ctx, sides, i as usize, buf)
         })
         .collect()
 }

@@ -79,6 +79,29 @@ impl Hydro {
             gradient: iad::Weight::of(&q.gradient_kind),
         }
     }
+
+    /// The sides of the neighbourhood's entries `entries` written to their
+    /// slots of `out` (the other slots untouched), as [`Family::sides`]
+    /// gives them with Balsara's switch, the shear limiter and the
+    /// viscosity switch off — what `time_steps = individual` runs (config.rs
+    /// refuses the others): a substep forms the sides its due particles'
+    /// sums read, not every entry's.
+    pub fn sides_of(&self, ctx: &Ctx, entries: &[u32], out: &mut [Side]) {
+        debug_assert!(!self.balsara && !self.shear_limiter && self.switch.is_none());
+        let (nb, c, s) = (&ctx.nb, &ctx.c, ctx.s);
+        for &j in entries {
+            let j = j as usize;
+            let st = ctx.state(j);
+            out[j] = Side::new(
+                c.m[nb.source(j)],
+                st.rho,
+                st.p,
+                st.cs,
+                nb.velocity(s, j),
+                1.0,
+            );
+        }
+    }
 }
 
 /// Sums of the hydro pair terms of one particle.
