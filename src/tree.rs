@@ -446,11 +446,30 @@ impl Tree {
             return;
         }
         let half = 0.5 * support;
+        // the box and largest h of the leaf's query particles: where only
+        // some are queried (the due particles of a substep) it prunes
+        // tighter than the leaf's own
+        let qbox = if queried == members.len() {
+            leaf.clone()
+        } else {
+            let slots = (leaf.start as usize..leaf.end as usize)
+                .filter(|&s| query.has(self.perm[s] as usize))
+                .map(|s| self.packed[s]);
+            let (lo, hi, hmax) = slots.fold(empty_box(), |b, p| {
+                merge_box(b, ([p[0], p[1], p[2]], [p[0], p[1], p[2]], p[3]))
+            });
+            Node {
+                lo,
+                hi,
+                hmax,
+                ..leaf.clone()
+            }
+        };
         near.clear();
         self.walk_leaves(
             |node| {
-                let reach = half * (leaf.hmax + node.hmax);
-                leaf.box_dist2(node) < reach * reach
+                let reach = half * (qbox.hmax + node.hmax);
+                qbox.box_dist2(node) < reach * reach
             },
             |node| near.push(node),
         );
@@ -467,10 +486,16 @@ impl Tree {
             // (index, slot) in one word: a sort of plain integers; then the
             // candidates' (x, y, z, h, index) in that order, column by
             // column, so each particle's test is one loop without branches
+            // (only the particles in reach of the query box: no query
+            // particle's test would pass on the others)
             cand.clear();
             for node in near.iter() {
                 for slot in node.start..node.end {
-                    cand.push(u64::from(self.perm[slot as usize]) << 32 | u64::from(slot));
+                    let p = &self.packed[slot as usize];
+                    let reach = half * (qbox.hmax + p[3]);
+                    if qbox.dist2(&[p[0], p[1], p[2]]) < reach * reach {
+                        cand.push(u64::from(self.perm[slot as usize]) << 32 | u64::from(slot));
+                    }
                 }
             }
             cand.sort_unstable();
@@ -502,13 +527,9 @@ impl Tree {
                 {
                     *t = pair_within(x - cx, y - cy, z - cz, hi, ch, support);
                 }
-                list.extend(
-                    inside
-                        .iter()
-                        .zip(&soa.j)
-                        .filter(|&(&t, &j)| t && j != i)
-                        .map(|(_, &j)| j),
-                );
+                list.resize(cand.len(), 0);
+                let k = compact(list, 0, inside.iter().copied().zip(&soa.j), i);
+                list.truncate(k);
             } else {
                 let xa = [x, y, z];
                 for node in near.iter() {
@@ -517,11 +538,13 @@ impl Tree {
                         continue;
                     }
                     let range = node.start as usize..node.end as usize;
-                    for (p, &j) in self.packed[range.clone()].iter().zip(&self.perm[range]) {
-                        if pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support) && j != i {
-                            list.push(j);
-                        }
-                    }
+                    let at = list.len();
+                    list.resize(at + range.len(), 0);
+                    let tests = self.packed[range.clone()]
+                        .iter()
+                        .map(|p| pair_within(x - p[0], y - p[1], z - p[2], hi, p[3], support));
+                    let k = compact(list, at, tests.zip(&self.perm[range]), i);
+                    list.truncate(k);
                 }
                 list.sort_unstable();
             }
@@ -530,6 +553,23 @@ impl Tree {
             heads.push((i, list.len() as u32, (flat.len() - before) as u32));
         }
     }
+}
+
+/// Writes the candidates j ≠ i whose test passed to `out[at..]`, in their
+/// order, and returns the end of what it wrote. Every candidate is written
+/// and only a passing one advances the end: no branch on the test, whose
+/// outcome (about one candidate in ten passes) a branch would mispredict.
+#[inline(always)]
+fn compact<'c, T>(out: &mut [u32], at: usize, tests: T, i: u32) -> usize
+where
+    T: Iterator<Item = (bool, &'c u32)>,
+{
+    let mut k = at;
+    for (t, &j) in tests {
+        out[k] = j;
+        k += usize::from(t & (j != i));
+    }
+    k
 }
 
 /// The working buffers of one work item of [`lists_with`]: a list, the
