@@ -1328,14 +1328,22 @@ mod tests {
         let h: Vec<f64> = (0..n).map(|_| 0.03 + 0.04 * u()).collect();
         let tree = Tree::build(&pos, &h, 3);
         let full = neighbour_lists(&tree, &pos, &h, n, 2.4);
-        let mask: Vec<bool> = (0..n).map(|i| i % 7 == 3 || i % 11 == 0).collect();
-        let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.4);
-        for (i, &due) in mask.iter().enumerate() {
-            if due {
-                assert!(full.count(i) > 0, "particle {i} has neighbours");
-                assert_eq!(part.list(i), full.list(i), "particle {i}");
-            } else {
-                assert_eq!(part.count(i), 0, "particle {i} was not queried");
+        let brute = brute_force_lists(&pos, &h, n, 2.4);
+        assert!(full == brute, "the full lists are the brute-force lists");
+        // scattered (leaves with a few query particles each) and a block
+        // (leaves cut by its face: their query box is smaller than the
+        // leaf's box, which prunes the near leaves and candidates tighter)
+        let scattered: Vec<bool> = (0..n).map(|i| i % 7 == 3 || i % 11 == 0).collect();
+        let block: Vec<bool> = pos.iter().map(|x| x[0] < 0.37 && x[1] < 0.6).collect();
+        for mask in [scattered, block] {
+            let part = neighbour_lists_masked(&tree, &pos, &h, &mask, 2.4);
+            for (i, &due) in mask.iter().enumerate() {
+                if due {
+                    assert!(full.count(i) > 0, "particle {i} has neighbours");
+                    assert_eq!(part.list(i), full.list(i), "particle {i}");
+                } else {
+                    assert_eq!(part.count(i), 0, "particle {i} was not queried");
+                }
             }
         }
     }
