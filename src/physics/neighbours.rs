@@ -144,13 +144,6 @@ fn rebuild(kernel: &KernelChoice, dim: usize, s: &Evolved, scratch: &mut Scratch
     scratch.builds += 1;
 }
 
-/// The exact pair rule (the tree's, r < support·h̄), applied to a candidate
-/// pair with separation dx = x_i − x_j; every loop uses this one test.
-#[inline]
-pub fn in_reach(dx: &Vec3, hi: f64, hj: f64, support: f64) -> bool {
-    reach2(dx, hi, hj, support).is_some()
-}
-
 /// Candidates per batch of the pair loops (their stack buffers) in 2D and
 /// 3D (about 28 and 104 candidates per particle at the default h).
 pub const BATCH: usize = 32;
@@ -271,8 +264,9 @@ fn pair_r2(dx: &Vec3, hi: f64, hj: f64, support: f64) -> (f64, bool) {
     (r2, r2 < reach * reach)
 }
 
-/// The pair rule of [`in_reach`] giving r² = |dx|² when the pair is in
-/// reach. It is the sum `Vector3::norm_squared` forms (0 + x² + y² + z²,
+/// The exact pair rule (the tree's, r < support·h̄) applied to a candidate
+/// pair with separation dx = x_i − x_j, giving r² = |dx|² when the pair is
+/// in reach; every pair loop uses this one test. It is the sum `Vector3::norm_squared` forms (0 + x² + y² + z²,
 /// and 0 + s = s), so its square root is `dx.norm()` bit for bit and the
 /// loops take r from it instead of summing the squares again.
 #[inline(always)]
