@@ -743,24 +743,10 @@ fn sedov(run: &Run, copies: f64, bin: f64, tol: f64) -> Result<Vec<Row>, Fail> {
     let t = meta_num(&d, "time").ok_or(Fail("no time".into()))?;
     let q = &d.particles;
     let nb = (SEDOV_R_OUT / bin).ceil() as usize;
-    let mut sum = vec![(0.0f64, 0usize); nb];
-    for i in 0..q.len() {
-        let b = (q.s.x[i].norm() / bin) as usize;
-        if b < nb {
-            sum[b].0 += q.rho[i];
-            sum[b].1 += 1;
-        }
-    }
-    let (r, rho): (Vec<f64>, Vec<f64>) = sum
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(b, s)| ((b as f64 + 0.5) * bin, s.0 / s.1 as f64))
-        .unzip();
-    let (ipk, peak) = rho
-        .iter()
-        .enumerate()
-        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    let shells =
+        sphc::exact::Shells::of((0..q.len()).map(|i| (q.s.x[i].norm(), q.rho[i])), bin, nb);
+    let (ipk, peak) = shells.peak();
+    let (r, rho) = (&shells.r, &shells.rho);
     let rs = front(&r[ipk..], &rho[ipk..], rho0, peak, true).ok_or(Fail("no front".into()))?;
     let r_st = SEDOV_XI0 * (e_blast * t * t / rho0).powf(0.2);
     Ok(vec![

@@ -113,24 +113,13 @@ pub fn shock_position_from(
 /// outside. Returns (radius, peak shell density).
 pub fn blast_radius(d: &sphc::dump::LoadedDump, bin: f64, n_bins: usize) -> (f64, f64) {
     let q = &d.particles;
-    let mut sum = vec![(0.0f64, 0usize); n_bins];
-    for i in 0..q.len() {
-        let b = (q.s.x[i].norm() / bin) as usize;
-        if b < n_bins {
-            sum[b].0 += q.rho[i];
-            sum[b].1 += 1;
-        }
-    }
-    let (r, rho): (Vec<f64>, Vec<f64>) = sum
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(b, s)| ((b as f64 + 0.5) * bin, s.0 / s.1 as f64))
-        .unzip();
-    let (ipk, peak) = rho
-        .iter()
-        .enumerate()
-        .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    let shells = sphc::exact::Shells::of(
+        (0..q.len()).map(|i| (q.s.x[i].norm(), q.rho[i])),
+        bin,
+        n_bins,
+    );
+    let (ipk, peak) = shells.peak();
+    let (r, rho) = (&shells.r, &shells.rho);
     let rs = shock_position_from(&r[ipk..], &rho[ipk..], 1.0, peak, Side::Right).expect("front");
     (rs, peak)
 }
