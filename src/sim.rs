@@ -391,6 +391,26 @@ fn next_time(max_time: f64, n: i64, done: i64) -> f64 {
     }
 }
 
+/// The clock and counters after an accepted step of `dt` (a global step or
+/// a top step of the block steps): the time lands exactly on the next dump
+/// when within round-off of it.
+pub(crate) fn end_step(
+    spec: &RunSpec,
+    st: &mut RunState,
+    dt: f64,
+    t_next_dump: f64,
+    error: f64,
+    cou_mult: f64,
+) {
+    st.time += dt;
+    if (st.time - t_next_dump).abs() <= 1e-12 * spec.max_time {
+        st.time = t_next_dump;
+    }
+    st.step += 1;
+    st.last_error = error;
+    st.last_cou_mult = cou_mult;
+}
+
 /// The next time a step must land on: a dump, max_time or a defrost time (§2.10).
 pub(crate) fn next_stop(spec: &RunSpec, st: &RunState) -> f64 {
     next_time(spec.max_time, spec.restart_dumps, st.n_restart)
@@ -512,13 +532,14 @@ pub fn run(
             }
         })?;
         timers.start(T::Step);
-        st.time += report.dt;
-        if (st.time - t_next_dump).abs() <= 1e-12 * spec.max_time {
-            st.time = t_next_dump;
-        }
-        st.step += 1;
-        st.last_error = report.error;
-        st.last_cou_mult = report.cou_mult;
+        end_step(
+            spec,
+            st,
+            report.dt,
+            t_next_dump,
+            report.error,
+            report.cou_mult,
+        );
         // The first-same-as-last rates belong to the state before the
         // events; where an event changed what the rates depend on (a bounce,
         // a new EOS history, a released quiet start), they are evaluated

@@ -367,13 +367,7 @@ pub fn run(
         )?;
         timers.start(T::Step);
         counts.top_steps += 1;
-        st.time += top.dt;
-        if (st.time - t_next_dump).abs() <= 1e-12 * spec.max_time {
-            st.time = t_next_dump;
-        }
-        st.step += 1;
-        st.last_error = top.error;
-        st.last_cou_mult = ind.courant;
+        crate::sim::end_step(spec, st, top.dt, t_next_dump, top.error, ind.courant);
         // the screen's DT and the history's dt: the top step just taken
         st.stepper.dt = top.dt;
         let happened = crate::events::after_step(
